@@ -1,0 +1,128 @@
+"""Making toy-text environments safely, and reading their transition tables."""
+
+from __future__ import annotations
+
+import difflib
+import os
+from dataclasses import dataclass
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from .config import QLearnError
+
+
+def toy_text_ids():
+    """Registered toy-text ids whose observations and actions are discrete."""
+    ids = []
+    for env_id, spec in gym.registry.items():
+        if "toy_text" in str(spec.entry_point) and not env_id.startswith("Blackjack"):
+            ids.append(env_id)  # Blackjack observes a Tuple: no single table row per state
+    return sorted(ids)
+
+
+def find_env_id(prefix):
+    """The registered id of an environment family, e.g. 'Taxi' -> 'Taxi-v4' (newest version)."""
+    matches = [i for i in toy_text_ids() if i.split("-v")[0] == prefix]
+    if not matches:
+        raise QLearnError(f"no toy-text environment called {prefix!r}; known: {', '.join(toy_text_ids())}")
+    return max(matches, key=lambda i: int(i.rsplit("-v", 1)[1]))
+
+
+def _check_pygame():
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        # Drawing into an off-screen surface needs no window; without this SDL complains.
+        os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+    try:
+        import pygame  # noqa: F401
+    except ImportError:
+        raise QLearnError(
+            "render_mode='rgb_array' needs pygame; install it with "
+            "pip install 'gymnasium[toy-text]'") from None
+
+
+def make_env(env_id="CliffWalking-v1", render_mode=None, **kwargs):
+    """gym.make with errors that say what to do: wrong version, unknown id, non-discrete spaces."""
+    if render_mode in ("rgb_array", "human"):
+        _check_pygame()
+    try:
+        env = gym.make(env_id, render_mode=render_mode, **kwargs)
+    except gym.error.DeprecatedEnv as err:
+        raise QLearnError(f"env_id {env_id!r} is deprecated: {err}") from None
+    except gym.error.Error as err:
+        known = toy_text_ids()
+        close = difflib.get_close_matches(str(env_id), known, n=1)
+        hint = f" Did you mean {close[0]!r}?" if close else ""
+        raise QLearnError(f"env_id {env_id!r} is not registered ({err}).{hint} "
+                          f"Toy-text ids: {', '.join(known)}") from None
+    if not (isinstance(env.observation_space, spaces.Discrete)
+            and isinstance(env.action_space, spaces.Discrete)):
+        found = (f"{type(env.observation_space).__name__} observations and "
+                 f"{type(env.action_space).__name__} actions")
+        env.close()
+        raise QLearnError(
+            f"env_id {env_id!r} has {found}: a Q-table needs Discrete observations and actions. "
+            "Continuous worlds need function approximation, such as a Deep Q-Network (DQN).")
+    return env
+
+
+def check_q_table(Qtable, env):
+    """Raise QLearnError unless Qtable has one row per state and one column per action of env."""
+    expected = (env.observation_space.n, env.action_space.n)
+    shape = getattr(Qtable, "shape", None)
+    if shape != expected:
+        raise QLearnError(f"Qtable must have shape {expected} (states, actions) for "
+                          f"{env.spec.id if env.spec else env}, got {shape}")
+
+
+def grid_shape(env):
+    """(rows, cols) of a grid world, or None when states are not grid cells (Taxi)."""
+    base = env.unwrapped
+    shape = getattr(base, "shape", None)  # CliffWalking
+    if shape is None and hasattr(base, "desc"):  # FrozenLake; Taxi's desc is a drawing, not cells
+        shape = base.desc.shape
+    if shape is None or int(np.prod(shape)) != env.observation_space.n:
+        return None
+    return tuple(int(n) for n in shape)
+
+
+@dataclass
+class Transitions:
+    """The environment's model `env.unwrapped.P` as arrays of shape (states, actions, outcomes).
+
+    Unused outcome slots have probability 0. `start` is the initial-state distribution.
+    """
+
+    prob: np.ndarray
+    next_state: np.ndarray
+    reward: np.ndarray
+    terminated: np.ndarray
+    start: np.ndarray
+
+    @property
+    def n_states(self):
+        return self.prob.shape[0]
+
+    @property
+    def n_actions(self):
+        return self.prob.shape[1]
+
+
+def transition_table(env):
+    """Read env.unwrapped.P (every toy-text env has one) into a Transitions table."""
+    base = env.unwrapped
+    P = base.P
+    n_s, n_a = env.observation_space.n, env.action_space.n
+    k = max(len(P[s][a]) for s in range(n_s) for a in range(n_a))
+    shape = (n_s, n_a, k)
+    table = Transitions(np.zeros(shape), np.zeros(shape, dtype=np.int64), np.zeros(shape),
+                        np.zeros(shape, dtype=bool), np.asarray(base.initial_state_distrib, float))
+    for s in range(n_s):
+        for a in range(n_a):
+            for i, (p, s2, r, done) in enumerate(P[s][a]):
+                table.prob[s, a, i] = p
+                table.next_state[s, a, i] = s2
+                table.reward[s, a, i] = r
+                table.terminated[s, a, i] = done
+    return table

@@ -1,0 +1,111 @@
+"""Figures: moving averages of training, and a Q-table drawn over its grid."""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from .config import check_range
+from .env import grid_shape
+
+ARROWS = {0: (0, 1), 1: (1, 0), 2: (0, -1), 3: (-1, 0)}  # up, right, down, left as (dx, dy)
+"""Arrow direction per action for the grid worlds (CliffWalking and FrozenLake agree on these)."""
+
+PANELS = {
+    "episode_reward": ("episode_returns", "Episode reward", "reward"),
+    "episode_length": ("episode_lengths", "Episode length", "steps"),
+    "training_error": ("training_error", "Training (TD) error", "TD error"),
+}
+"""File stem -> (TrainingResult field, title, y label) of the three training plots."""
+
+
+def moving_average(values, window):
+    """Mean of each run of `window` consecutive values; the window shrinks to fit short series."""
+    values = np.asarray(values, dtype=float)
+    if values.size == 0:
+        return values
+    window = min(check_range("window", window, 1, np.inf, integer=True), values.size)
+    cumsum = np.cumsum(np.insert(values, 0, 0.0))
+    return (cumsum[window:] - cumsum[:-window]) / window
+
+
+def plot_moving_average(ax, values, window, title, ylabel, xlabel):
+    """Draw one moving-average curve on ax, with the window used in the title."""
+    smooth = moving_average(values, window)
+    used = min(window, max(len(values), 1))
+    ax.plot(np.arange(len(smooth)) + used, smooth)
+    ax.set(title=f"{title} (moving average, window {used})", xlabel=xlabel, ylabel=ylabel)
+    ax.grid(alpha=0.3)
+
+
+def training_figures(result, window=500):
+    """The article's three plots as separate figures: {file stem: Figure}."""
+    figures = {}
+    for stem, (attr, title, ylabel) in PANELS.items():
+        fig = Figure(figsize=(6, 3.5), layout="constrained")
+        xlabel = "step" if attr == "training_error" else "episode"
+        plot_moving_average(fig.add_subplot(), getattr(result, attr), window, title, ylabel, xlabel)
+        figures[stem] = fig
+    return figures
+
+
+def plot_training(result, window=500):
+    """The three moving-average panels (reward, length, TD error) side by side in one figure."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 3, figsize=(15, 3.8), layout="constrained")
+    for ax, (attr, title, ylabel) in zip(axes, PANELS.values()):
+        xlabel = "step" if attr == "training_error" else "episode"
+        plot_moving_average(ax, getattr(result, attr), window, title, ylabel, xlabel)
+    return fig
+
+
+def plot_q_table(Qtable, env, ax=None, title="max Q per state and greedy action", arrows=True):
+    """Heatmap of max_a Q[s, a] over the grid, with the greedy action of each cell as an arrow.
+
+    Cells whose row is all zeros (never updated: cliff, goal, holes) get no arrow.
+    """
+    import matplotlib.pyplot as plt
+
+    shape = grid_shape(env)
+    if shape is None:
+        raise ValueError(f"{env.spec.id} states are not grid cells, so there is no grid to draw")
+    if ax is None:
+        _, ax = plt.subplots(figsize=(max(4, shape[1] * 0.75), max(2.5, shape[0] * 0.75)),
+                             layout="constrained")
+    values = Qtable.max(axis=1).reshape(shape)
+    image = ax.imshow(values, cmap="viridis")
+    ax.figure.colorbar(image, ax=ax, shrink=0.8, label="max Q")
+    if arrows:
+        visited = np.abs(Qtable).sum(axis=1) > 0
+        for s in np.flatnonzero(visited):
+            row, col = divmod(int(s), shape[1])
+            dx, dy = ARROWS[int(np.argmax(Qtable[s]))]
+            ax.annotate("", xy=(col + 0.35 * dx, row - 0.35 * dy),
+                        xytext=(col - 0.35 * dx, row + 0.35 * dy),
+                        arrowprops=dict(arrowstyle="->", color="white", lw=1.5))
+    ax.set(title=title, xticks=range(shape[1]), yticks=range(shape[0]))
+    return ax
+
+
+def greedy_path(Qtable, transitions, max_steps=100):
+    """States visited by the greedy policy from the start, following the most likely outcome."""
+    state = int(np.argmax(transitions.start))
+    path = [state]
+    for _ in range(max_steps):
+        action = int(np.argmax(Qtable[state]))
+        outcome = int(np.argmax(transitions.prob[state, action]))
+        if transitions.terminated[state, action, outcome]:
+            path.append(int(transitions.next_state[state, action, outcome]))
+            break
+        state = int(transitions.next_state[state, action, outcome])
+        path.append(state)
+    return path
+
+
+def plot_path(ax, path, shape, label=None, **style):
+    """Draw a list of states as a line through grid cells."""
+    rows, cols = np.divmod(np.asarray(path), shape[1])
+    ax.plot(cols, rows, marker="o", ms=3, label=label, **style)
+    return ax
+

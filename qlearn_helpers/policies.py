@@ -1,0 +1,47 @@
+"""The Q-table and the policies read from it: greedy, epsilon-greedy, epsilon decay."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .config import QLearnError, check_range
+
+
+def _size(space, name):
+    """Number of elements of a Discrete space, or the int itself."""
+    n = getattr(space, "n", space)
+    return check_range(name, n, 1, math.inf, integer=True)
+
+
+def initialize_q_table(state_space, action_space):
+    """All-zero table, one row per state and one column per action."""
+    return np.zeros((_size(state_space, "state_space"), _size(action_space, "action_space")))
+
+
+def greedy_action(Qtable, state):
+    """The action with the highest value in this state (lowest index on ties)."""
+    return int(np.argmax(Qtable[state]))
+
+
+def epsilon_greedy(Qtable, state, epsilon, rng):
+    """A uniformly random action with probability epsilon, else the greedy one."""
+    if not 0 <= epsilon <= 1:
+        raise QLearnError(f"epsilon must be in [0, 1], got {epsilon!r}")
+    if rng.random() < epsilon:
+        return int(rng.integers(Qtable.shape[1]))
+    return greedy_action(Qtable, state)
+
+
+def action_probabilities(Qtable, state, epsilon):
+    """The probability of each action under epsilon-greedy (what Expected SARSA averages over)."""
+    n_actions = Qtable.shape[1]
+    probs = np.full(n_actions, epsilon / n_actions)
+    probs[greedy_action(Qtable, state)] += 1.0 - epsilon
+    return probs
+
+
+def decay_epsilon(episode, min_epsilon, max_epsilon, decay_rate):
+    """Epsilon for this episode: from max_epsilon at 0 towards min_epsilon, exponentially."""
+    return min_epsilon + (max_epsilon - min_epsilon) * math.exp(-decay_rate * episode)

@@ -1,0 +1,55 @@
+"""One update rule per algorithm; each changes Q[state, action] in place and returns the TD error.
+
+All three move Q[s, a] a fraction `learning_rate` of the way towards a target
+
+    Q[s, a] <- Q[s, a] + alpha * (target - Q[s, a])
+
+and differ only in how the target values the next state s'. After a terminal
+transition there is no next state, so the target is the reward alone.
+"""
+
+from __future__ import annotations
+
+from .config import QLearnError
+from .policies import action_probabilities
+
+
+def _apply(Qtable, state, action, target, learning_rate):
+    """Move Q[state, action] towards target; return the TD error."""
+    if not 0 < learning_rate <= 1:
+        raise QLearnError(f"learning_rate must be in (0, 1], got {learning_rate!r}")
+    td_error = float(target - Qtable[state, action])
+    Qtable[state, action] += learning_rate * td_error
+    return td_error
+
+
+def q_learning_update(Qtable, state, action, reward, new_state, terminated,
+                      learning_rate, discount_factor):
+    """Q-learning: the target values s' by its best action (off-policy)."""
+    future = 0.0 if terminated else Qtable[new_state].max()
+    return _apply(Qtable, state, action, reward + discount_factor * future, learning_rate)
+
+
+def sarsa_update(Qtable, state, action, reward, new_state, new_action, terminated,
+                 learning_rate, discount_factor):
+    """SARSA: the target values s' by the action the agent will really take there (on-policy)."""
+    future = 0.0 if terminated else Qtable[new_state, new_action]
+    return _apply(Qtable, state, action, reward + discount_factor * future, learning_rate)
+
+
+def expected_sarsa_update(Qtable, state, action, reward, new_state, terminated,
+                          learning_rate, discount_factor, epsilon):
+    """Expected SARSA: the target values s' by the epsilon-greedy average over its actions."""
+    future = 0.0 if terminated else float(
+        action_probabilities(Qtable, new_state, epsilon) @ Qtable[new_state])
+    return _apply(Qtable, state, action, reward + discount_factor * future, learning_rate)
+
+
+ALGORITHMS = ("q_learning", "sarsa", "expected_sarsa")
+
+
+def check_algorithm(algorithm):
+    """Raise QLearnError unless algorithm is one of ALGORITHMS."""
+    if algorithm not in ALGORITHMS:
+        raise QLearnError(f"algorithm must be one of {', '.join(ALGORITHMS)}; got {algorithm!r}")
+    return algorithm

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import difflib
 import os
+import warnings
 from dataclasses import dataclass
 
 import gymnasium as gym
@@ -47,7 +48,12 @@ def make_env(env_id="CliffWalking-v1", render_mode=None, **kwargs):
     if render_mode in ("rgb_array", "human"):
         _check_pygame()
     try:
-        env = gym.make(env_id, render_mode=render_mode, **kwargs)
+        # Hold gym's warnings back: when make fails, our one-line error says it all.
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            env = gym.make(env_id, render_mode=render_mode, **kwargs)
+        for w in caught:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
     except gym.error.DeprecatedEnv as err:
         raise QLearnError(f"env_id {env_id!r} is deprecated: {err}") from None
     except gym.error.Error as err:
@@ -69,7 +75,7 @@ def make_env(env_id="CliffWalking-v1", render_mode=None, **kwargs):
 
 def check_q_table(Qtable, env):
     """Raise QLearnError unless Qtable has one row per state and one column per action of env."""
-    expected = (env.observation_space.n, env.action_space.n)
+    expected = (int(env.observation_space.n), int(env.action_space.n))
     shape = getattr(Qtable, "shape", None)
     if shape != expected:
         raise QLearnError(f"Qtable must have shape {expected} (states, actions) for "

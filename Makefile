@@ -1,0 +1,28 @@
+# Two commands on a fresh machine with Python 3.11+:  make run   and   make test
+PYTHON ?= python3
+VENV ?= .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+ARGS ?=
+
+.PHONY: run test lab bench clean
+
+$(STAMP): requirements.txt requirements-dev.txt pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet -r requirements-dev.txt -e .
+	touch $(STAMP)
+
+run: $(STAMP)  ## train, evaluate, write plots/GIF/Q-table/JSON and an offline W&B run
+	$(PY) -m qlearn_helpers train $(ARGS)
+
+test: $(STAMP)  ## every test
+	$(PY) -m pytest
+
+lab: $(STAMP)  ## JupyterLab on the course
+	$(VENV)/bin/jupyter lab
+
+bench: $(STAMP)  ## speed figures (not a test)
+	$(PY) benchmarks/benchmark.py
+
+clean:
+	rm -rf $(VENV) runs wandb test-artifacts

@@ -1,0 +1,89 @@
+"""Speed figures of the course's training code, printed as a table with ratios.
+
+Run: `make bench` (or `.venv/bin/python benchmarks/benchmark.py`). Figures, not a
+pass/fail test: this machine's neighbours make single timings noisy, so each
+figure is the best of a few repeats.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.wrappers import RecordEpisodeStatistics
+
+from qlearn_helpers import Config, make_env, train
+
+
+def best_of(repeats, fn):
+    """Smallest wall time of `repeats` calls, and the last call's return value."""
+    best, value = float("inf"), None
+    for _ in range(repeats):
+        start = time.perf_counter()
+        value = fn()
+        best = min(best, time.perf_counter() - start)
+    return best, value
+
+
+def article_loop(config):
+    """The training loop as the article writes it, ported only where today's API demands."""
+    env = RecordEpisodeStatistics(gym.make(config.env_id), buffer_length=config.n_training_episodes)
+    env.action_space.seed(config.seed)
+    np.random.seed(config.seed)
+    Qtable = np.zeros((env.observation_space.n, env.action_space.n))
+    training_error, steps = [], 0
+    for episode in range(config.n_training_episodes):
+        epsilon = config.min_epsilon + (config.max_epsilon - config.min_epsilon) * np.exp(
+            -config.decay_rate * episode)
+        state, info = env.reset(seed=config.seed if episode == 0 else None)
+        for step in range(config.max_steps):
+            if np.random.uniform(0, 1) > epsilon:
+                action = np.argmax(Qtable[state])
+            else:
+                action = env.action_space.sample()
+            new_state, reward, terminated, truncated, info = env.step(action)
+            td = reward + config.discount_factor * np.max(Qtable[new_state]) - Qtable[state][action]
+            training_error.append(td)
+            Qtable[state][action] = Qtable[state][action] + config.learning_rate * td
+            steps += 1
+            if terminated or truncated:
+                break
+            state = new_state
+    return steps
+
+
+def bench_train(config, repeats):
+    """Rows comparing train() with the article's loop, in env steps per second."""
+    env = make_env(config.env_id)
+    base_t, base_steps = best_of(repeats, lambda: article_loop(config))
+    ours_t, result = best_of(repeats, lambda: train(env, config, progress=False))
+    ours_steps = len(result.training_error)
+    base_rate, ours_rate = base_steps / base_t, ours_steps / ours_t
+    return base_rate, [
+        ("article loop (env.step, np.argmax, list of TD errors)", base_steps, base_t, base_rate),
+        ("train() (env.step through RecordEpisodeStatistics)", ours_steps, ours_t, ours_rate),
+    ]
+
+
+def print_table(rows, base_rate):
+    print(f"{'what':58} {'steps':>10} {'seconds':>9} {'steps/s':>12} {'x article':>10}")
+    for name, steps, seconds, rate in rows:
+        print(f"{name:58} {steps:>10,} {seconds:>9.3f} {rate:>12,.0f} {rate / base_rate:>10.2f}")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--episodes", type=int, default=2_000)
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args()
+    config = Config(n_training_episodes=args.episodes)
+    base_rate, rows = bench_train(config, args.repeats)
+    print(f"CliffWalking-v1, {args.episodes:,} episodes, article hyperparameters, "
+          f"best of {args.repeats}")
+    print_table(rows, base_rate)
+
+
+if __name__ == "__main__":
+    main()

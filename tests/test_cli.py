@@ -1,0 +1,111 @@
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import imageio.v3 as iio
+import numpy as np
+import pytest
+
+from qlearn_helpers.cli import build_parser, config_from_args
+
+
+def run_cli(*args, cwd, timeout=240):
+    return subprocess.run([sys.executable, "-m", "qlearn_helpers", *args], cwd=cwd,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def test_smoke_run_writes_every_artifact(tmp_path):
+    out = tmp_path / "runs"
+    proc = run_cli("train", "--episodes", "300", "--out", str(out), "--wandb", "offline",
+                   "--no-progress", "--seed", "5", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert "mean_reward=-13.00 ± 0.00" in proc.stdout
+    [folder] = out.iterdir()
+    names = {p.name for p in folder.iterdir()}
+    assert {"episode_reward.png", "episode_length.png", "training_error.png", "greedy_path.gif",
+            "q_table.npy", "config.json", "summary.json", "wandb"} <= names
+    for png in ("episode_reward.png", "episode_length.png", "training_error.png"):
+        assert (folder / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert iio.imread(folder / "greedy_path.gif", index=None).shape[0] == 14
+    assert np.load(folder / "q_table.npy").shape == (48, 4)
+    config = json.loads((folder / "config.json").read_text())
+    assert config["n_training_episodes"] == 300 and config["seed"] == 5 and config["learning_rate"] == 0.7
+    summary = json.loads((folder / "summary.json").read_text())
+    assert summary["mean_reward"] == -13.0 and summary["episodes_trained"] == 300
+    assert not summary["interrupted"] and summary["wandb_mode"] == "offline"
+    [offline] = (folder / "wandb").glob("offline-run-*")
+    assert list(offline.glob("*.wandb")), "the offline run holds its data file"
+    assert f"wandb sync {offline}" in proc.stdout
+    assert str(folder) in proc.stdout
+
+    again = run_cli("train", "--episodes", "20", "--out", str(out), "--wandb", "disabled",
+                    "--no-progress", "--seed", "5", cwd=tmp_path)
+    assert again.returncode == 0, again.stderr
+    assert len(list(out.iterdir())) == 2, "a second run never overwrites the first"
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--learning-rate", "1.5"], "learning_rate must be in (0, 1]"),
+    (["--discount-factor", "2"], "discount_factor must be in [0, 1]"),
+    (["--min-epsilon", "-1"], "min_epsilon must be in [0, 1]"),
+    (["--episodes", "0"], "n_training_episodes must be an integer >= 1"),
+    (["--max-steps", "0"], "max_steps must be an integer >= 1"),
+    (["--episodes", "many"], "invalid int value"),
+    (["--env", "CliffWalking-v0"], "CliffWalking-v1"),
+    (["--env", "CartPole-v1"], "DQN"),
+    (["--env", "Nowhere-v3"], "Toy-text ids"),
+    (["--wandb", "cloud"], "invalid choice"),
+])
+def test_bad_input_is_one_line_and_status_2(tmp_path, args, words):
+    proc = run_cli("train", "--no-progress", "--out", str(tmp_path), *args, cwd=tmp_path)
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and words in lines[0], proc.stderr
+    assert "Traceback" not in proc.stderr and not list(tmp_path.glob("2*"))
+
+
+def test_online_without_a_key_fails_fast_instead_of_prompting(tmp_path):
+    env = {**os.environ, "HOME": str(tmp_path)}
+    env.pop("WANDB_MODE", None)
+    proc = subprocess.run([sys.executable, "-m", "qlearn_helpers", "train", "--wandb", "online",
+                           "--out", str(tmp_path)], cwd=tmp_path, capture_output=True, text=True,
+                          timeout=60, env=env, stdin=subprocess.DEVNULL)
+    assert proc.returncode == 2 and "wandb login" in proc.stderr
+
+
+def test_article_preset_and_flag_overrides():
+    parser = build_parser()
+    assert config_from_args(parser.parse_args(["train", "--preset", "article"])).n_training_episodes == 100_000
+    quick = config_from_args(parser.parse_args(["train", "--decay-rate", "0.01"]))
+    assert quick.n_training_episodes == 2_000 and quick.decay_rate == 0.01
+
+
+def test_help_says_why_the_default_is_short(capsys):
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(["train", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "2,000 episodes instead of 100,000" in text and "--preset article" in text
+
+
+def test_ctrl_c_still_writes_the_run_folder(tmp_path):
+    out = tmp_path / "runs"
+    proc = subprocess.Popen([sys.executable, "-m", "qlearn_helpers", "train", "--preset", "article",
+                             "--out", str(out), "--wandb", "disabled"], cwd=tmp_path,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # The progress bar on stderr shows training has begun; interrupt a little after that.
+    buffer = ""
+    deadline = time.time() + 60
+    while "episode" not in buffer and time.time() < deadline:
+        buffer += proc.stderr.read(1)
+    time.sleep(1.5)
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 0, stderr
+    assert "interrupted" in stderr
+    [folder] = out.iterdir()
+    summary = json.loads((folder / "summary.json").read_text())
+    assert summary["interrupted"] and 0 < summary["episodes_trained"] < 100_000
+    assert np.load(folder / "q_table.npy").any()

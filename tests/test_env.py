@@ -1,0 +1,74 @@
+import numpy as np
+import pytest
+
+from qlearn_helpers import QLearnError, make_env, transition_table
+from qlearn_helpers.env import check_q_table, find_env_id, grid_shape, toy_text_ids
+
+
+def test_the_articles_v0_id_points_to_v1():
+    with pytest.raises(QLearnError, match="CliffWalking-v1"):
+        make_env("CliffWalking-v0")
+
+
+def test_unknown_id_lists_the_toy_text_ids():
+    with pytest.raises(QLearnError) as err:
+        make_env("CliffWalkin-v1")
+    message = str(err.value)
+    assert "not registered" in message and "FrozenLake-v1" in message and "CliffWalking-v1" in message
+
+
+def test_continuous_env_is_refused_with_a_pointer_to_dqn():
+    with pytest.raises(QLearnError, match="Discrete.*DQN"):
+        make_env("CartPole-v1")
+
+
+def test_toy_text_ids_are_all_discrete():
+    ids = toy_text_ids()
+    assert {"CliffWalking-v1", "CliffWalkingSlippery-v1", "FrozenLake-v1"} <= set(ids)
+    assert find_env_id("Taxi").startswith("Taxi-v")
+    for env_id in ids:
+        make_env(env_id).close()
+
+
+def test_cliff_spaces_and_dynamics_are_the_articles(cliff):
+    assert cliff.observation_space.n == 48 and cliff.action_space.n == 4
+    assert cliff.reset(seed=0) == (36, {"prob": 1})
+    assert cliff.step(1) == (36, -100, False, False, {"prob": 1.0})  # into the cliff, back to start
+    assert cliff.step(0)[:4] == (24, -1, False, False)
+
+
+def test_transition_table_agrees_with_env_step(cliff):
+    t = transition_table(cliff)
+    assert t.prob.shape == (48, 4, 1) and t.start[36] == 1.0
+    rng = np.random.default_rng(0)
+    state, _ = cliff.reset(seed=0)
+    for _ in range(300):
+        a = int(rng.integers(4))
+        new_state, reward, terminated, _, _ = cliff.step(a)
+        assert (t.next_state[state, a, 0], t.reward[state, a, 0], t.terminated[state, a, 0]) == (
+            new_state, reward, terminated)
+        state = cliff.reset()[0] if terminated else new_state
+
+
+def test_slippery_table_has_three_equally_likely_outcomes():
+    t = transition_table(make_env("CliffWalkingSlippery-v1"))
+    np.testing.assert_allclose(t.prob.sum(axis=2), 1.0)
+    assert np.allclose(t.prob, 1 / 3)
+
+
+def test_grid_shapes():
+    assert grid_shape(make_env("CliffWalking-v1")) == (4, 12)
+    assert grid_shape(make_env("FrozenLake8x8-v1")) == (8, 8)
+    assert grid_shape(make_env(find_env_id("Taxi"))) is None
+
+
+def test_q_table_shape_check(cliff):
+    check_q_table(np.zeros((48, 4)), cliff)
+    with pytest.raises(QLearnError, match=r"\(48, 4\)"):
+        check_q_table(np.zeros((4, 48)), cliff)
+
+
+def test_missing_pygame_is_a_clear_error(monkeypatch):
+    monkeypatch.setitem(__import__("sys").modules, "pygame", None)  # makes `import pygame` fail
+    with pytest.raises(QLearnError, match=r"pygame.*gymnasium\[toy-text\]"):
+        make_env("CliffWalking-v1", render_mode="rgb_array")

@@ -14,8 +14,8 @@ from .config import QLearnError
 from .policies import action_probabilities
 
 
-def _apply(Qtable, state, action, target, learning_rate):
-    """Move Q[state, action] towards target; return the TD error."""
+def move_towards(Qtable, state, action, target, learning_rate):
+    """Move Q[state, action] a fraction learning_rate of the way to target; return the TD error."""
     if not 0 < learning_rate <= 1:
         raise QLearnError(f"learning_rate must be in (0, 1], got {learning_rate!r}")
     td_error = float(target - Qtable[state, action])
@@ -27,14 +27,14 @@ def q_learning_update(Qtable, state, action, reward, new_state, terminated,
                       learning_rate, discount_factor):
     """Q-learning: the target values s' by its best action (off-policy)."""
     future = 0.0 if terminated else Qtable[new_state].max()
-    return _apply(Qtable, state, action, reward + discount_factor * future, learning_rate)
+    return move_towards(Qtable, state, action, reward + discount_factor * future, learning_rate)
 
 
 def sarsa_update(Qtable, state, action, reward, new_state, new_action, terminated,
                  learning_rate, discount_factor):
     """SARSA: the target values s' by the action the agent will really take there (on-policy)."""
     future = 0.0 if terminated else Qtable[new_state, new_action]
-    return _apply(Qtable, state, action, reward + discount_factor * future, learning_rate)
+    return move_towards(Qtable, state, action, reward + discount_factor * future, learning_rate)
 
 
 def expected_sarsa_update(Qtable, state, action, reward, new_state, terminated,
@@ -42,7 +42,7 @@ def expected_sarsa_update(Qtable, state, action, reward, new_state, terminated,
     """Expected SARSA: the target values s' by the epsilon-greedy average over its actions."""
     future = 0.0 if terminated else float(
         action_probabilities(Qtable, new_state, epsilon) @ Qtable[new_state])
-    return _apply(Qtable, state, action, reward + discount_factor * future, learning_rate)
+    return move_towards(Qtable, state, action, reward + discount_factor * future, learning_rate)
 
 
 ALGORITHMS = ("q_learning", "sarsa", "expected_sarsa")

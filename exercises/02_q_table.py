@@ -1,0 +1,71 @@
+# %% [markdown]
+# [![Open In Colab](https://colab.research.google.com/assets/colab-badge.svg)](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/exercises/02_q_table.ipynb)
+
+# %%
+# Set-up. In Google Colab this installs the course's helpers (a few seconds, no restart:
+# Colab's own ipywidgets 7 and gymnasium already fit). Elsewhere it does nothing.
+import sys
+
+if "google.colab" in sys.modules:
+    import subprocess
+
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet",
+                    "qlearn-course @ git+https://github.com/qlearn-course/qlearn-course@main"], check=True)
+
+# %% [markdown]
+# [![Open In Colab](https://colab.research.google.com/assets/colab-badge.svg)](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/solutions/02_q_table.ipynb)
+
+# %%
+# Set-up. In Google Colab this installs the course's helpers (a few seconds, no restart:
+# Colab's own ipywidgets 7 and gymnasium already fit). Elsewhere it does nothing.
+import sys
+
+if "google.colab" in sys.modules:
+    import subprocess
+
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet",
+                    "qlearn-course @ git+https://github.com/qlearn-course/qlearn-course@main"], check=True)
+
+# %% [markdown]
+# [![Open In Colab](https://colab.research.google.com/assets/colab-badge.svg)](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/solutions/02_q_table.ipynb)
+
+# %%
+# Set-up. In Google Colab this installs the course's helpers (a few seconds, no restart:
+# Colab's own ipywidgets 7 and gymnasium already fit). Elsewhere it does nothing.
+import sys
+
+if "google.colab" in sys.modules:
+    import subprocess
+
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet",
+                    "qlearn-course @ git+https://github.com/qlearn-course/qlearn-course@main"], check=True)
+
+# %% [markdown]
+# # Exercise 2 — Initialise the Q-table
+#
+# Write `initialize_q_table(state_space, action_space)`: it returns a numpy array of zeros with
+# one **row per state** and one **column per action**. Replace `raise NotImplementedError` with
+# your code, run the cell, then run the check below it.
+
+# %%
+import numpy as np
+
+from qlearn_helpers.checks import check_initialize_q_table
+
+
+# %%
+def initialize_q_table(state_space, action_space):
+    """A table of zeros: state_space rows, action_space columns."""
+    # YOUR CODE HERE
+    raise NotImplementedError
+
+
+# %%
+check_initialize_q_table(initialize_q_table)
+
+# %% [markdown]
+# Once the check passes, your table fits CliffWalking:
+
+# %%
+Qtable = initialize_q_table(48, 4)
+print(Qtable.shape, Qtable.sum())  # NBVAL_CHECK_OUTPUT

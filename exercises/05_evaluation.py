@@ -1,0 +1,78 @@
+# %% [markdown]
+# [![Open In Colab](https://colab.research.google.com/assets/colab-badge.svg)](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/exercises/05_evaluation.ipynb)
+
+# %%
+# Set-up. In Google Colab this installs the course's helpers (a few seconds, no restart:
+# Colab's own ipywidgets 7 and gymnasium already fit). Elsewhere it does nothing.
+import sys
+
+if "google.colab" in sys.modules:
+    import subprocess
+
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet",
+                    "qlearn-course @ git+https://github.com/qlearn-course/qlearn-course@main"], check=True)
+
+# %% [markdown]
+# [![Open In Colab](https://colab.research.google.com/assets/colab-badge.svg)](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/solutions/05_evaluation.ipynb)
+
+# %%
+# Set-up. In Google Colab this installs the course's helpers (a few seconds, no restart:
+# Colab's own ipywidgets 7 and gymnasium already fit). Elsewhere it does nothing.
+import sys
+
+if "google.colab" in sys.modules:
+    import subprocess
+
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet",
+                    "qlearn-course @ git+https://github.com/qlearn-course/qlearn-course@main"], check=True)
+
+# %% [markdown]
+# [![Open In Colab](https://colab.research.google.com/assets/colab-badge.svg)](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/solutions/05_evaluation.ipynb)
+
+# %%
+# Set-up. In Google Colab this installs the course's helpers (a few seconds, no restart:
+# Colab's own ipywidgets 7 and gymnasium already fit). Elsewhere it does nothing.
+import sys
+
+if "google.colab" in sys.modules:
+    import subprocess
+
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet",
+                    "qlearn-course @ git+https://github.com/qlearn-course/qlearn-course@main"], check=True)
+
+# %% [markdown]
+# # Exercise 5 — Evaluate the greedy policy
+#
+# Write `evaluate_agent(env, max_steps, n_eval_episodes, Qtable, seed)` with the article's
+# signature. For each episode: reset (with `seed=seed[episode]` when a seed list is given),
+# then up to `max_steps` times take the **greedy** action and add up the rewards, stopping when
+# terminated or truncated. Return `(mean, std)` of the episode totals (`np.mean`, `np.std`).
+
+# %%
+import numpy as np
+
+from qlearn_helpers import Config, make_env, train
+from qlearn_helpers.checks import check_evaluate_agent
+
+
+# %%
+def evaluate_agent(env, max_steps, n_eval_episodes, Qtable, seed):
+    """Mean and standard deviation of the greedy policy's total reward per episode."""
+    # YOUR CODE HERE
+    raise NotImplementedError
+
+
+# %%
+check_evaluate_agent(evaluate_agent)
+
+# %% [markdown]
+# Now judge a freshly trained agent with your function. The best possible mean is -13.
+
+# %%
+env = make_env("CliffWalking-v1")
+config = Config(n_training_episodes=1_000)
+Qtable = train(env, config, progress=False).Qtable
+mean_reward, std_reward = evaluate_agent(env, config.max_steps, config.n_eval_episodes, Qtable,
+                                         config.eval_seed)
+assert mean_reward == -13.0, mean_reward
+print(f"mean_reward={mean_reward:.1f} ± {std_reward:.1f}")  # NBVAL_CHECK_OUTPUT

@@ -1,0 +1,188 @@
+# %% [markdown]
+# [![Open In Colab](https://colab.research.google.com/assets/colab-badge.svg)](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/notebooks/01_environment.ipynb)
+
+# %%
+# Set-up. In Google Colab this installs the course's helpers (a few seconds, no restart:
+# Colab's own ipywidgets 7 and gymnasium already fit). Elsewhere it does nothing.
+import sys
+
+if "google.colab" in sys.modules:
+    import subprocess
+
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet",
+                    "qlearn-course @ git+https://github.com/qlearn-course/qlearn-course@main"], check=True)
+
+# %% [markdown]
+# [![Open In Colab](https://colab.research.google.com/assets/colab-badge.svg)](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/notebooks/01_environment.ipynb)
+
+# %%
+# Set-up. In Google Colab this installs the course's helpers (a few seconds, no restart:
+# Colab's own ipywidgets 7 and gymnasium already fit). Elsewhere it does nothing.
+import sys
+
+if "google.colab" in sys.modules:
+    import subprocess
+
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet",
+                    "qlearn-course @ git+https://github.com/qlearn-course/qlearn-course@main"], check=True)
+
+# %% [markdown]
+# # Chapter 1 — The CliffWalking environment
+#
+# **In this chapter you will**
+# - make Gymnasium's `CliffWalking-v1` world and read its observation and action spaces;
+# - turn a state number into a grid position and back;
+# - see the three kinds of reward, and what happens at the cliff;
+# - tell `terminated` from `truncated`, and see why we cap episodes with `max_steps`;
+# - draw the world as a picture (`rgb_array`) and as text (`ansi`).
+#
+# Training a real robot is slow, costly and cannot be undone; a simulated world lets us try
+# an idea in seconds. Gymnasium gives every such world the same small API — `reset` and
+# `step` — so the code we write here works on many of them.
+
+# %%
+import matplotlib.pyplot as plt
+
+from qlearn_helpers import make_env, transition_table
+
+# %% [markdown]
+# `make_env` is `gym.make` with clearer errors (the article's `CliffWalking-v0` is called
+# `CliffWalking-v1` today). Asking for `render_mode="rgb_array"` lets us take pictures of the
+# world later.
+
+# %%
+env = make_env("CliffWalking-v1", render_mode="rgb_array")
+print("observations:", env.observation_space)
+print("actions:     ", env.action_space)
+
+# %% [markdown]
+# ## States: one number per grid cell
+#
+# The world is a grid of 4 rows and 12 columns. A state is the cell's number,
+# `state = row * 12 + col`, so the start in the bottom-left corner, row 3 and column 0,
+# is state 36, and the goal in the bottom-right corner is state 47.
+
+# %%
+n_rows, n_cols = 4, 12
+
+
+def to_state(row, col):
+    return row * n_cols + col
+
+
+def to_position(state):
+    return divmod(state, n_cols)
+
+
+print("start:", to_state(3, 0), " goal:", to_state(3, 11), " state 25 is at", to_position(25))
+
+# %% [markdown]
+# Of the 48 cells, the agent can only ever *stand* on 37: the 36 cells of the top three rows
+# and the start. The ten cliff cells send it straight back to the start, and reaching the goal
+# ends the episode. We can check that by following every move from the start through the
+# environment's own model of itself, `env.unwrapped.P` (read into arrays by `transition_table`).
+
+# %%
+model = transition_table(env)
+standing, frontier = {36}, [36]
+while frontier:
+    state = frontier.pop()
+    for action in range(4):
+        if not model.terminated[state, action, 0]:
+            nxt = int(model.next_state[state, action, 0])
+            if nxt not in standing:
+                standing.add(nxt)
+                frontier.append(nxt)
+print(len(standing), "cells the agent can stand on")  # NBVAL_CHECK_OUTPUT
+
+# %% [markdown]
+# ## Actions
+#
+# Four moves, numbered clockwise from up. Moving into a wall leaves the agent where it is.
+
+# %%
+ACTIONS = {0: "up", 1: "right", 2: "down", 3: "left"}
+ACTIONS
+
+# %% [markdown]
+# ## `reset` and `step`
+#
+# `reset` puts the agent on the start and returns `(state, info)`. `step(action)` returns five
+# things: the new state, the reward, `terminated`, `truncated` and an `info` dict.
+#
+# - **terminated** — the episode ended *inside the world's rules*: the agent reached the goal.
+#   There is no future after it, which matters for the update rule in chapter 4.
+# - **truncated** — the episode was cut short from *outside*, by a time limit. The world itself
+#   would have gone on.
+
+# %%
+state, info = env.reset(seed=0)
+print("reset ->", state, info)
+print("up    ->", env.step(0))
+print("right ->", env.step(1))
+
+# %% [markdown]
+# ## Rewards
+#
+# Every step costs **-1**, so shorter paths are better. Stepping into the cliff costs **-100**
+# and sends the agent back to the start — the episode does *not* end there. Let's walk right
+# from the start, straight into the cliff:
+
+# %%
+env.reset(seed=0)
+print("into the cliff ->", env.step(1))
+
+# %% [markdown]
+# The fastest safe route goes up, eleven times right, then down: 13 steps, so the best total
+# reward of an episode is **-13**. That is the number our agent should reach in chapter 5.
+
+# %%
+env.reset(seed=0)
+route = [0] + [1] * 11 + [2]
+total, terminated = 0, False
+for action in route:
+    state, reward, terminated, truncated, info = env.step(action)
+    total += reward
+print(f"{len(route)} steps, total reward {total}, terminated={terminated}")  # NBVAL_CHECK_OUTPUT
+
+# %% [markdown]
+# ## No time limit: why we need `max_steps`
+#
+# Many Gymnasium worlds come wrapped in a time limit; CliffWalking does not (its spec has no
+# `max_episode_steps`). An agent that wanders, or a policy that walks into a wall forever,
+# would never finish an episode. That is why training and evaluation cap every episode at
+# `max_steps` (99 in the article), and report the cut as `truncated`.
+
+# %%
+print("built-in step limit:", env.spec.max_episode_steps)
+
+# %% [markdown]
+# ## Looking at the world
+#
+# With `render_mode="rgb_array"`, `render()` returns a picture as an array of pixels; with
+# `"ansi"` it returns text: `x` is the agent, `C` the cliff, `T` the goal.
+
+# %%
+env.reset(seed=0)
+frame = env.render()
+print("frame shape:", frame.shape)
+plt.figure(figsize=(9, 3))
+plt.imshow(frame)
+plt.axis("off")
+plt.show()
+
+# %%
+text_env = make_env("CliffWalking-v1", render_mode="ansi")
+text_env.reset(seed=0)
+print(text_env.render())
+
+# %% [markdown]
+# ## Recap
+#
+# - 48 states numbered `row * 12 + col`; the agent stands on 37 of them; start 36, goal 47.
+# - 4 actions: 0 up, 1 right, 2 down, 3 left.
+# - -1 per step, -100 and back to the start for the cliff; the best episode scores -13.
+# - `terminated` means the world ended the episode (goal); `truncated` means a time limit cut it.
+# - CliffWalking has no time limit of its own, so we bring one: `max_steps`.
+#
+# Next: a table that stores how good each move is in each state.

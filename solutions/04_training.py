@@ -1,0 +1,102 @@
+# %% [markdown]
+# [![Open In Colab](https://colab.research.google.com/assets/colab-badge.svg)](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/solutions/04_training.ipynb)
+
+# %%
+# Set-up. In Google Colab this installs the course's helpers (a few seconds, no restart:
+# Colab's own ipywidgets 7 and gymnasium already fit). Elsewhere it does nothing.
+import sys
+
+if "google.colab" in sys.modules:
+    import subprocess
+
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet",
+                    "qlearn-course @ git+https://github.com/qlearn-course/qlearn-course@main"], check=True)
+
+# %% [markdown]
+# [![Open In Colab](https://colab.research.google.com/assets/colab-badge.svg)](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/solutions/04_training.ipynb)
+
+# %%
+# Set-up. In Google Colab this installs the course's helpers (a few seconds, no restart:
+# Colab's own ipywidgets 7 and gymnasium already fit). Elsewhere it does nothing.
+import sys
+
+if "google.colab" in sys.modules:
+    import subprocess
+
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet",
+                    "qlearn-course @ git+https://github.com/qlearn-course/qlearn-course@main"], check=True)
+
+# %% [markdown]
+# # Exercise 4 — The update rule and the training loop
+#
+# ## 4a. `q_learning_update`
+#
+# $$Q(s, a) \leftarrow Q(s, a) + \alpha\,\big(\underbrace{r + \gamma \max_{a'} Q(s', a')}_{\text{target}} - Q(s, a)\big)$$
+#
+# When `terminated` is true, $s'$ has no future and the target is just $r$. Change
+# `Qtable[state, action]` **in place** and **return the TD error** (target minus the old value).
+
+# %%
+import numpy as np
+
+from qlearn_helpers import Config, decay_epsilon, epsilon_greedy, initialize_q_table, make_env
+from qlearn_helpers.checks import check_q_learning_update, check_train
+
+
+# %%
+def q_learning_update(Qtable, state, action, reward, new_state, terminated,
+                      learning_rate, discount_factor):
+    """Move Q[state, action] towards the Q-learning target; return the TD error."""
+    ### BEGIN SOLUTION
+    future = 0.0 if terminated else np.max(Qtable[new_state])
+    td_error = reward + discount_factor * future - Qtable[state, action]
+    Qtable[state, action] += learning_rate * td_error
+    return td_error
+    ### END SOLUTION
+
+
+# %%
+check_q_learning_update(q_learning_update)
+
+# %% [markdown]
+# ## 4b. The training loop
+#
+# Write `train(env, config, rng)` and return the Q-table. For each of
+# `config.n_training_episodes` episodes:
+#
+# 1. `epsilon = decay_epsilon(episode, config.min_epsilon, config.max_epsilon, config.decay_rate)`;
+# 2. `state, info = env.reset()`;
+# 3. up to `config.max_steps` times: choose with `epsilon_greedy(Qtable, state, epsilon, rng)`,
+#    `env.step(action)`, update with your `q_learning_update`, move to the new state, and
+#    `break` when the episode is terminated or truncated.
+
+# %%
+def train(env, config, rng):
+    """Q-learning on env for config.n_training_episodes episodes; returns the Q-table."""
+    Qtable = initialize_q_table(env.observation_space.n, env.action_space.n)
+    ### BEGIN SOLUTION
+    for episode in range(config.n_training_episodes):
+        epsilon = decay_epsilon(episode, config.min_epsilon, config.max_epsilon, config.decay_rate)
+        state, info = env.reset(seed=config.seed if episode == 0 else None)
+        for step in range(config.max_steps):
+            action = epsilon_greedy(Qtable, state, epsilon, rng)
+            new_state, reward, terminated, truncated, info = env.step(action)
+            q_learning_update(Qtable, state, action, reward, new_state, terminated,
+                              config.learning_rate, config.discount_factor)
+            state = new_state
+            if terminated or truncated:
+                break
+    ### END SOLUTION
+    return Qtable
+
+
+# %%
+config = Config(n_training_episodes=500)
+check_train(train, config)
+
+# %% [markdown]
+# Your table, read at the start state:
+
+# %%
+Qtable = train(make_env("CliffWalking-v1"), config, np.random.default_rng(config.seed))
+print("greedy action at the start:", int(np.argmax(Qtable[36])), "(0 = up)")  # NBVAL_CHECK_OUTPUT

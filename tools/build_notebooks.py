@@ -1,0 +1,126 @@
+"""Build the course's notebooks from their py:percent sources.
+
+    python tools/build_notebooks.py            # everything below, in order
+    python tools/build_notebooks.py --no-run   # skip executing (sources and exercises only)
+
+1. Refresh the first two cells of every lesson and solution: the "Open in Colab"
+   badge and the Colab set-up cell (the repository is named once, in REPO).
+2. Write each .ipynb twin from its .py and execute it, so the committed .ipynb
+   files carry outputs (GitHub and Colab show them; nbval checks the marked ones).
+3. Generate exercises/ from solutions/ by replacing every
+   `### BEGIN SOLUTION` ... `### END SOLUTION` region with `raise NotImplementedError`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+from pathlib import Path
+
+import jupytext
+import nbformat
+
+ROOT = Path(__file__).resolve().parents[1]
+REPO = "qlearn-course/qlearn-course"
+"""GitHub owner/name of the course: the badges and the Colab install read it from here only."""
+BRANCH = "main"
+SOURCE_DIRS = ("notebooks", "solutions")
+HEADER_TAG = "course-header"
+
+SETUP = '''# Set-up. In Google Colab this installs the course's helpers (a few seconds, no restart:
+# Colab's own ipywidgets 7 and gymnasium already fit). Elsewhere it does nothing.
+import sys
+
+if "google.colab" in sys.modules:
+    import subprocess
+
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet",
+                    "qlearn-course @ git+https://github.com/{repo}@{branch}"], check=True)'''
+
+BEGIN, END = "### BEGIN SOLUTION", "### END SOLUTION"
+SOLUTION = re.compile(rf"^([ \t]*){re.escape(BEGIN)}[^\n]*\n.*?^[ \t]*{re.escape(END)}[^\n]*$",
+                      re.MULTILINE | re.DOTALL)
+
+
+def colab_url(path):
+    """Colab's address for a notebook of this repository (path relative to the root)."""
+    return f"https://colab.research.google.com/github/{REPO}/blob/{BRANCH}/{Path(path).as_posix()}"
+
+
+def badge(path):
+    """The markdown of an "Open in Colab" badge for this notebook."""
+    return (f"[![Open In Colab](https://colab.research.google.com/assets/colab-badge.svg)]"
+            f"({colab_url(path)})")
+
+
+def header_cells(relative_ipynb):
+    """The badge cell and the set-up cell every lesson, solution and exercise starts with."""
+    meta = {"tags": [HEADER_TAG]}
+    return [nbformat.v4.new_markdown_cell(badge(relative_ipynb), metadata=meta),
+            nbformat.v4.new_code_cell(SETUP.format(repo=REPO, branch=BRANCH), metadata=dict(meta))]
+
+
+def with_header(nb, relative_ipynb):
+    """nb with its header cells replaced by (or preceded with) the current ones."""
+    body = [c for c in nb.cells if HEADER_TAG not in c.get("metadata", {}).get("tags", [])]
+    nb.cells = header_cells(relative_ipynb) + body
+    return nb
+
+
+def strip_solutions(source):
+    """Replace each solution region with `raise NotImplementedError` at its indentation."""
+    return SOLUTION.sub(lambda m: f"{m.group(1)}# YOUR CODE HERE\n{m.group(1)}raise NotImplementedError",
+                        source)
+
+
+def exercise_from(solution_nb, relative_ipynb):
+    """The learner's version of a solution notebook: regions stripped, outputs cleared."""
+    nb = nbformat.from_dict(solution_nb)
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            cell.source = strip_solutions(cell.source)
+            cell.outputs, cell.execution_count = [], None
+    return with_header(nb, relative_ipynb)
+
+
+def sources():
+    """Every lesson and solution source, as paths relative to the root."""
+    return sorted(p.relative_to(ROOT) for d in SOURCE_DIRS for p in (ROOT / d).glob("*.py"))
+
+
+def execute(nb, folder):
+    """Run nb in folder with this interpreter's kernel and return it with outputs."""
+    from nbclient import NotebookClient
+
+    NotebookClient(nb, timeout=600, kernel_name="python3",
+                   resources={"metadata": {"path": str(folder)}}).execute()
+    return nb
+
+
+def build(run=True):
+    import os
+
+    os.environ.setdefault("WANDB_MODE", "offline")  # building never needs an account
+    for rel in sources():
+        py, ipynb = ROOT / rel, (ROOT / rel).with_suffix(".ipynb")
+        nb = with_header(jupytext.read(py), rel.with_suffix(".ipynb"))
+        jupytext.write(nb, py, fmt="py:percent")
+        nb = jupytext.read(py)
+        nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+        if run:
+            print(f"executing {rel}", file=sys.stderr)
+            nb = execute(nb, py.parent)
+        nbformat.write(nb, ipynb)
+        if rel.parts[0] == "solutions":
+            target = ROOT / "exercises" / rel.name
+            exercise = exercise_from(nb, target.relative_to(ROOT).with_suffix(".ipynb"))
+            target.parent.mkdir(exist_ok=True)
+            jupytext.write(exercise, target, fmt="py:percent")
+            nbformat.write(jupytext.read(target), target.with_suffix(".ipynb"))
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description="Build the notebooks (see the module docstring).")
+    parser.add_argument("--no-run", action="store_true", help="do not execute lessons and solutions")
+    build(run=not parser.parse_args().no_run)

@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 ARGS ?=
 
-.PHONY: run test lab bench clean
+.PHONY: run test lab bench notebooks clean
 
 $(STAMP): requirements.txt requirements-dev.txt pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -23,6 +23,9 @@ lab: $(STAMP)  ## JupyterLab on the course
 
 bench: $(STAMP)  ## speed figures (not a test)
 	$(PY) benchmarks/benchmark.py
+
+notebooks: $(STAMP)  ## rebuild .ipynb twins with outputs, exercises and the README chapter table
+	$(PY) tools/build_notebooks.py
 
 clean:
 	rm -rf $(VENV) runs wandb test-artifacts

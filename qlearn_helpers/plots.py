@@ -6,7 +6,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from .config import check_range
-from .env import grid_shape
+from .env import grid_shape, transition_table
 
 ARROWS = {0: (0, 1), 1: (1, 0), 2: (0, -1), 3: (-1, 0)}  # up, right, down, left as (dx, dy)
 """Arrow direction per action for the grid worlds (CliffWalking and FrozenLake agree on these)."""
@@ -60,10 +60,26 @@ def plot_training(result, window=500):
     return fig
 
 
-def plot_q_table(Qtable, env, ax=None, title="max Q per state and greedy action", arrows=True):
-    """Heatmap of max_a Q[s, a] over the grid, with the greedy action of each cell as an arrow.
+def cell_roles(transitions):
+    """Per state: 'stand' (the agent can be there), 'goal'/'end' (episode ends on entering) or 'never'."""
+    roles = np.full(transitions.n_states, "never", dtype=object)
+    possible = transitions.prob > 0
+    ends = possible & transitions.terminated
+    if ends.any():
+        roles[transitions.next_state[ends]] = "end"
+        best = ends & (transitions.reward == transitions.reward[ends].max())
+        roles[transitions.next_state[best]] = "goal"
+    roles[transitions.next_state[possible & ~transitions.terminated]] = "stand"
+    roles[transitions.start > 0] = "stand"
+    return roles
 
-    Cells whose row is all zeros (never updated: cliff, goal, holes) get no arrow.
+
+def plot_q_table(Qtable, env, ax=None, title="max Q per state and greedy action", arrows=True):
+    """Heatmap of max_a Q[s, a] over the grid, with each cell's greedy action as an arrow.
+
+    Cells the agent never stands on are grey: G marks the goal, H other episode ends
+    (FrozenLake's holes); CliffWalking's cliff cells are plain grey. Rows that are
+    still all zeros get no arrow (no action is preferred yet).
     """
     import matplotlib.pyplot as plt
 
@@ -73,13 +89,17 @@ def plot_q_table(Qtable, env, ax=None, title="max Q per state and greedy action"
     if ax is None:
         _, ax = plt.subplots(figsize=(max(4, shape[1] * 0.75), max(2.5, shape[0] * 0.75)),
                              layout="constrained")
-    values = Qtable.max(axis=1).reshape(shape)
-    image = ax.imshow(values, cmap="viridis")
+    roles = cell_roles(transition_table(env))
+    values = np.ma.masked_array(Qtable.max(axis=1), mask=roles != "stand").reshape(shape)
+    cmap = plt.get_cmap("viridis").with_extremes(bad="lightgrey")
+    image = ax.imshow(values, cmap=cmap)
     ax.figure.colorbar(image, ax=ax, shrink=0.8, label="max Q")
-    if arrows:
-        visited = np.abs(Qtable).sum(axis=1) > 0
-        for s in np.flatnonzero(visited):
-            row, col = divmod(int(s), shape[1])
+    for s, role in enumerate(roles):
+        row, col = divmod(s, shape[1])
+        if role in ("goal", "end"):
+            ax.text(col, row, "G" if role == "goal" else "H", ha="center", va="center",
+                    fontsize=12, weight="bold")
+        elif role == "stand" and arrows and Qtable[s].any():
             dx, dy = ARROWS[int(np.argmax(Qtable[s]))]
             ax.annotate("", xy=(col + 0.35 * dx, row - 0.35 * dy),
                         xytext=(col - 0.35 * dx, row + 0.35 * dy),

@@ -94,3 +94,8 @@ def test_a_blank_exercise_fails_every_check_with_the_friendly_message(rel, tmp_p
         assert "not written yet" in errors[0].evalue
         assert len(errors[0].traceback) == 1, "one short message, not a traceback"
     assert "✓" not in str([c.outputs for c in nb.cells if c.cell_type == "code"])
+
+
+def test_readme_chapter_table_is_current():
+    readme = (ROOT / "README.md").read_text()
+    assert build.readme_with_chapters(readme) == readme, "run `make notebooks`"

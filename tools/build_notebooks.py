@@ -9,6 +9,7 @@
    files carry outputs (GitHub and Colab show them; nbval checks the marked ones).
 3. Generate exercises/ from solutions/ by replacing every
    `### BEGIN SOLUTION` ... `### END SOLUTION` region with `raise NotImplementedError`.
+4. Refresh the chapter table of README.md (titles, goals and Colab links).
 """
 
 from __future__ import annotations
@@ -98,6 +99,33 @@ def execute(nb, folder):
     return nb
 
 
+README_START, README_END = "<!-- chapters:start -->", "<!-- chapters:end -->"
+
+
+def chapter_table():
+    """The README's chapter list: title, goals, and Colab links to lesson and exercise."""
+    rows = ["| chapter | what it teaches | open in Colab |", "|---|---|---|"]
+    for lesson in sorted((ROOT / "notebooks").glob("*.py")):
+        nb = jupytext.read(lesson)
+        text = next(c.source for c in nb.cells
+                    if c.cell_type == "markdown" and c.source.startswith("# "))
+        title = text.splitlines()[0].lstrip("# ").strip()
+        goals = [line[2:].rstrip(";.") for line in text.splitlines() if line.startswith("- ")]
+        links = [f"[lesson]({colab_url(lesson.relative_to(ROOT).with_suffix('.ipynb'))})"]
+        exercise = ROOT / "exercises" / lesson.name
+        if exercise.exists():
+            links.append(f"[exercise]({colab_url(exercise.relative_to(ROOT).with_suffix('.ipynb'))})")
+        rows.append(f"| [{title}](notebooks/{lesson.stem}.ipynb) | {'; '.join(goals)} | "
+                    f"{' · '.join(links)} |")
+    return "\n".join(rows)
+
+
+def readme_with_chapters(readme):
+    """README text with the chapter table between its markers refreshed."""
+    start, end = readme.index(README_START) + len(README_START), readme.index(README_END)
+    return readme[:start] + "\n" + chapter_table() + "\n" + readme[end:]
+
+
 def build(run=True):
     import os
 
@@ -118,6 +146,8 @@ def build(run=True):
             target.parent.mkdir(exist_ok=True)
             jupytext.write(exercise, target, fmt="py:percent")
             nbformat.write(jupytext.read(target), target.with_suffix(".ipynb"))
+    readme = ROOT / "README.md"
+    readme.write_text(readme_with_chapters(readme.read_text()))
 
 
 if __name__ == "__main__":

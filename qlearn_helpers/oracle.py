@@ -1,0 +1,33 @@
+"""The exact answer: optimal values by value iteration over the environment's own model."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .config import QLearnError, check_range
+from .env import transition_table
+
+
+def bellman_q(transitions, V, discount_factor):
+    """Q(s, a) = sum over outcomes of p * (r + gamma * V(s')), with no future after a terminal one."""
+    future = np.where(transitions.terminated, 0.0, V[transitions.next_state])
+    return (transitions.prob * (transitions.reward + discount_factor * future)).sum(axis=2)
+
+
+def value_iteration(env, discount_factor, tol=1e-10, max_iterations=100_000):
+    """Optimal Q* (states x actions) and V* = max_a Q* of env, from env.unwrapped.P.
+
+    Repeats V <- max_a Q(V) until no value moves by more than tol. With
+    discount_factor 1 this still converges where every policy worth following
+    reaches an end (CliffWalking, FrozenLake, Taxi).
+    """
+    discount_factor = check_range("discount_factor", discount_factor, 0, 1)
+    transitions = transition_table(env)
+    V = np.zeros(transitions.n_states)
+    for _ in range(max_iterations):
+        Q = bellman_q(transitions, V, discount_factor)
+        new_V = Q.max(axis=1)
+        if np.max(np.abs(new_V - V)) < tol:
+            return Q, new_V
+        V = new_V
+    raise QLearnError(f"value_iteration did not converge within max_iterations={max_iterations}")

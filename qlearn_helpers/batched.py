@@ -78,13 +78,21 @@ class _Model:
         return sa * self.n_outcomes + k
 
 
-def train_many(env_id, config, n_runs, algorithm="q_learning", seed=None):
-    """Train n_runs independent agents with config; returns a ManyResult (deterministic per seed)."""
+def _model_of(env_id, env_kwargs):
+    env = make_env(env_id, **env_kwargs)
+    table = transition_table(env)
+    env.close()
+    return table
+
+
+def train_many(env_id, config, n_runs, algorithm="q_learning", seed=None, **env_kwargs):
+    """Train n_runs independent agents with config; returns a ManyResult (deterministic per seed).
+
+    env_kwargs go to make_env, e.g. is_slippery=False.
+    """
     check_algorithm(algorithm)
     n_runs = check_range("n_runs", n_runs, 1, math.inf, integer=True)
-    env = make_env(env_id)
-    t = transition_table(env)
-    env.close()
+    t = _model_of(env_id, env_kwargs)
     m = _Model(t, np.random.default_rng(config.seed if seed is None else seed))
     n_states, n_actions, n_episodes = t.n_states, t.n_actions, config.n_training_episodes
     lr, gamma, sarsa = config.learning_rate, config.discount_factor, algorithm == "sarsa"
@@ -138,13 +146,11 @@ def train_many(env_id, config, n_runs, algorithm="q_learning", seed=None):
     return ManyResult(Q.reshape(n_runs, n_states, n_actions), returns, lengths, algorithm)
 
 
-def evaluate_many(env_id, Qtables, n_episodes, max_steps, seed=0):
+def evaluate_many(env_id, Qtables, n_episodes, max_steps, seed=0, **env_kwargs):
     """Greedy returns of each table over n_episodes episodes: array runs x episodes."""
     n_episodes = check_range("n_episodes", n_episodes, 1, math.inf, integer=True)
     max_steps = check_range("max_steps", max_steps, 1, math.inf, integer=True)
-    env = make_env(env_id)
-    t = transition_table(env)
-    env.close()
+    t = _model_of(env_id, env_kwargs)
     Qtables = np.asarray(Qtables)
     if Qtables.ndim == 2:
         Qtables = Qtables[None]

@@ -120,33 +120,42 @@ def check_decay_epsilon(fn):
     _passed("decay_epsilon")
 
 
-def _q_mistakes(q, s, a, r, s2, done, lr, gamma):
-    """What common wrong versions of the Q-learning update would give: (new Q[s, a], message)."""
-    old = q[s, a]
-    best, worst = q[s2].max(), q[s2].min()
+def _update_mistakes(q, c, future):
+    """New Q[s, a] that common wrong versions of an update would give: [(value, message)]."""
+    old, r, lr, gamma = q[c["s"], c["a"]], c["r"], c["lr"], c["gamma"]
     return [
-        (old + lr * (r + best - old), "forgot the discount: the target is reward + "
-                                      "discount_factor * max(Qtable[new_state])"),
-        (old + lr * (r + gamma * worst - old), "used min instead of max of the next state's values"),
-        (old + lr * (r + gamma * best - old), "bootstrapped from a terminal state: when terminated, "
-                                              "the target is the reward alone"),
-        (old - lr * (r + gamma * best - old), "the TD error has the wrong sign: target - Q[state, action]"),
-        (r + gamma * best, "forgot the learning rate: move only learning_rate of the way to the target"),
+        (old + lr * (r + future - old), "forgot the discount: multiply the next state's value "
+                                        "by discount_factor"),
+        (old + lr * (r + gamma * q[c["s2"]].min() - old), "used min instead of max of the next "
+                                                          "state's values"),
+        (old + lr * (r + gamma * future - old), "bootstrapped from a terminal state: when "
+                                                "terminated, the target is the reward alone"),
+        (old - lr * (r + gamma * future - old), "the TD error has the wrong sign: target - "
+                                                "Q[state, action]"),
+        (r + gamma * future, "forgot the learning rate: move only learning_rate of the way to "
+                             "the target"),
     ]
 
 
-def check_q_learning_update(fn):
-    """q_learning_update(...) must change Q[state, action] in place and return the TD error."""
-    rng = np.random.default_rng(0)
-    cases = [(bool(i % 3 == 0), i) for i in range(12)]
-    for done, i in cases:
-        q = rng.normal(size=(8, 4))
-        s, a, s2 = int(rng.integers(8)), int(rng.integers(4)), int(rng.integers(8))
-        r, lr, gamma = float(rng.normal()), [0.7, 0.5, 0.1][i % 3], [0.95, 0.9, 0.5][i % 2]
+def _random_transitions(n=12, seed=0):
+    """Random Q-tables and transitions, every third one terminal."""
+    rng = np.random.default_rng(seed)
+    for i in range(n):
+        yield rng.normal(size=(8, 4)), {
+            "s": int(rng.integers(8)), "a": int(rng.integers(4)), "r": float(rng.normal()),
+            "s2": int(rng.integers(8)), "a2": int(rng.integers(4)), "done": i % 3 == 0,
+            "lr": [0.7, 0.5, 0.1][i % 3], "gamma": [0.95, 0.9, 0.5][i % 2]}
+
+
+def _check_update(fn, name, call, future, extra_mistakes=()):
+    """Compare the learner's update with the package's (call(f, q, case)) on random transitions."""
+    reference = getattr(updates, name)
+    for q, c in _random_transitions():
         want_q = q.copy()
-        want_td = updates.q_learning_update(want_q, s, a, r, s2, done, lr, gamma)
+        want_td = call(reference, want_q, c)
         got_q = q.copy()
-        got_td = _call(fn, got_q, s, a, r, s2, done, lr, gamma)
+        got_td = call(lambda *args: _call(fn, *args), got_q, c)
+        s, a = c["s"], c["a"]
         changed = np.argwhere(~np.isclose(got_q, q))
         if len(changed) == 0:
             if got_td is not None and np.isclose(got_td, want_q[s, a]):
@@ -156,15 +165,36 @@ def check_q_learning_update(fn):
         if len(changed) > 1 or tuple(changed[0]) != (s, a):
             raise ExerciseError("only Qtable[state, action] may change")
         if not np.isclose(got_q[s, a], want_q[s, a]):
-            for value, message in _q_mistakes(q, s, a, r, s2, done, lr, gamma):
+            for value, message in [*extra_mistakes(q, c), *_update_mistakes(q, c, future(q, c))]:
                 if np.isclose(got_q[s, a], value):
                     raise ExerciseError(message)
             raise ExerciseError(f"Q[state, action] should become {want_q[s, a]:.4f}, got "
-                                f"{got_q[s, a]:.4f} (terminated={done})")
+                                f"{got_q[s, a]:.4f} (terminated={c['done']})")
         if got_td is None or not np.isclose(got_td, want_td):
             raise ExerciseError(f"return the TD error, target - old Q[state, action] "
                                 f"(here {want_td:.4f}), got {got_td}")
-    _passed("q_learning_update", "it matches the package on 12 random transitions, terminal ones included")
+    _passed(name, "it matches the package on 12 random transitions, terminal ones included")
+
+
+def check_q_learning_update(fn):
+    """q_learning_update(Qtable, state, action, reward, new_state, terminated, lr, gamma)."""
+    _check_update(fn, "q_learning_update",
+                  lambda f, q, c: f(q, c["s"], c["a"], c["r"], c["s2"], c["done"], c["lr"], c["gamma"]),
+                  future=lambda q, c: q[c["s2"]].max(), extra_mistakes=lambda q, c: [])
+
+
+def check_sarsa_update(fn):
+    """sarsa_update(Qtable, state, action, reward, new_state, new_action, terminated, lr, gamma)."""
+    def q_learning_instead(q, c):
+        old = q[c["s"], c["a"]]
+        target = c["r"] + (0 if c["done"] else c["gamma"] * q[c["s2"]].max())
+        return [(old + c["lr"] * (target - old), "that is Q-learning's target (the best next "
+                 "action); SARSA uses the action it will really take, Qtable[new_state, new_action]")]
+
+    _check_update(fn, "sarsa_update",
+                  lambda f, q, c: f(q, c["s"], c["a"], c["r"], c["s2"], c["a2"], c["done"], c["lr"],
+                                    c["gamma"]),
+                  future=lambda q, c: q[c["s2"], c["a2"]], extra_mistakes=q_learning_instead)
 
 
 class _StepWatcher(gym.Wrapper):

@@ -31,3 +31,21 @@ def value_iteration(env, discount_factor, tol=1e-10, max_iterations=100_000):
             return Q, new_V
         V = new_V
     raise QLearnError(f"value_iteration did not converge within max_iterations={max_iterations}")
+
+
+def greedy_return(env, Qtable, max_steps):
+    """Exact expected total reward of Qtable's greedy policy over at most max_steps steps.
+
+    Averaged over the start distribution, without discount: what evaluate_agent
+    estimates by sampling, computed by dynamic programming over the steps left.
+    """
+    max_steps = check_range("max_steps", max_steps, 1, np.inf, integer=True)
+    t = transition_table(env)
+    states = np.arange(t.n_states)
+    actions = np.asarray(Qtable).argmax(axis=1)
+    prob, reward = t.prob[states, actions], t.reward[states, actions]
+    next_state, ends = t.next_state[states, actions], t.terminated[states, actions]
+    V = np.zeros(t.n_states)  # expected reward still to come with k steps left
+    for _ in range(max_steps):
+        V = (prob * (reward + np.where(ends, 0.0, V[next_state]))).sum(axis=1)
+    return float(t.start @ V)

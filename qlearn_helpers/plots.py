@@ -8,8 +8,12 @@ from matplotlib.figure import Figure
 from .config import check_range
 from .env import grid_shape, transition_table
 
-ARROWS = {0: (0, 1), 1: (1, 0), 2: (0, -1), 3: (-1, 0)}  # up, right, down, left as (dx, dy)
-"""Arrow direction per action for the grid worlds (CliffWalking and FrozenLake agree on these)."""
+UP, RIGHT, DOWN, LEFT = (0, 1), (1, 0), (0, -1), (-1, 0)  # as (dx, dy) on screen
+ARROWS = {
+    "CliffWalkingEnv": (UP, RIGHT, DOWN, LEFT),
+    "FrozenLakeEnv": (LEFT, DOWN, RIGHT, UP),
+}
+"""Screen direction of each action, per grid world: the two number their moves differently."""
 
 PANELS = {
     "episode_reward": ("episode_returns", "Episode reward", "reward"),
@@ -90,6 +94,7 @@ def plot_q_table(Qtable, env, ax=None, title="max Q per state and greedy action"
         _, ax = plt.subplots(figsize=(max(4, shape[1] * 0.75), max(2.5, shape[0] * 0.75)),
                              layout="constrained")
     roles = cell_roles(transition_table(env))
+    arrows_of = ARROWS[type(env.unwrapped).__name__]
     values = np.ma.masked_array(Qtable.max(axis=1), mask=roles != "stand").reshape(shape)
     cmap = plt.get_cmap("viridis").with_extremes(bad="lightgrey")
     image = ax.imshow(values, cmap=cmap)
@@ -100,7 +105,7 @@ def plot_q_table(Qtable, env, ax=None, title="max Q per state and greedy action"
             ax.text(col, row, "G" if role == "goal" else "H", ha="center", va="center",
                     fontsize=12, weight="bold")
         elif role == "stand" and arrows and Qtable[s].any():
-            dx, dy = ARROWS[int(np.argmax(Qtable[s]))]
+            dx, dy = arrows_of[int(np.argmax(Qtable[s]))]
             ax.annotate("", xy=(col + 0.35 * dx, row - 0.35 * dy),
                         xytext=(col - 0.35 * dx, row + 0.35 * dy),
                         arrowprops=dict(arrowstyle="->", color="white", lw=1.5))
@@ -123,9 +128,33 @@ def greedy_path(Qtable, transitions, max_steps=100):
     return path
 
 
-def plot_path(ax, path, shape, label=None, **style):
-    """Draw a list of states as a line through grid cells."""
-    rows, cols = np.divmod(np.asarray(path), shape[1])
-    ax.plot(cols, rows, marker="o", ms=3, label=label, **style)
+def plot_learning_curves(ax, curves, smooth=10, ylim=None):
+    """Mean return per episode over runs for each {label: runs x episodes}, with a 25-75 % band.
+
+    Each run is first smoothed with a moving average of `smooth` episodes.
+    """
+    for label, returns in curves.items():
+        smoothed = np.array([moving_average(run, smooth) for run in np.asarray(returns)])
+        x = np.arange(smoothed.shape[1]) + min(smooth, np.asarray(returns).shape[1])
+        line, = ax.plot(x, smoothed.mean(axis=0), label=f"{label} (mean)")
+        low, high = np.percentile(smoothed, [25, 75], axis=0)
+        ax.fill_between(x, low, high, color=line.get_color(), alpha=0.2)
+    ax.set(xlabel="episode", ylabel="sum of rewards during episode", ylim=ylim)
+    ax.grid(alpha=0.3)
+    ax.legend(title=f"{len(np.asarray(returns))} runs; band: 25-75 %")
     return ax
 
+
+def plot_paths(ax, paths, env):
+    """Draw {label: list of states} over the grid, with the cells the agent never stands on in grey."""
+    shape = grid_shape(env)
+    roles = cell_roles(transition_table(env)).reshape(shape)
+    ax.imshow(np.where(roles == "stand", 1.0, 0.6), cmap="gray", vmin=0, vmax=1)
+    for i, (label, path) in enumerate(paths.items()):
+        shift = (i - (len(paths) - 1) / 2) * 0.12  # keep overlapping paths apart
+        rows, cols = np.divmod(np.asarray(path), shape[1])
+        ax.plot(cols + shift, rows + shift, marker="o", ms=3, lw=2,
+                label=f"{label} ({len(path) - 1} steps)")
+    ax.set(xticks=range(shape[1]), yticks=range(shape[0]))
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))
+    return ax

@@ -149,3 +149,26 @@ def test_evaluation_mistakes_are_named():
         return float(np.mean(rewards)), float(np.std(rewards, ddof=1))
 
     fails(check_evaluate_agent, ddof_one, match="np.std")
+
+
+def test_sarsa_checker_passes_the_package_and_names_q_learning_and_terminal_mistakes(capsys):
+    from qlearn_helpers import sarsa_update
+    from qlearn_helpers.checks import check_sarsa_update
+
+    check_sarsa_update(sarsa_update)
+    assert "✓ sarsa_update is correct" in capsys.readouterr().out
+    fails(check_sarsa_update, not_written, match="not written yet")
+    fails(check_sarsa_update, lambda *a: 0.0, match="did not change")
+
+    def like_q_learning(q, s, a, r, s2, a2, done, lr, gamma):
+        td = (r if done else r + gamma * q[s2].max()) - q[s, a]
+        q[s, a] += lr * td
+        return td
+
+    def bootstraps(q, s, a, r, s2, a2, done, lr, gamma):
+        td = r + gamma * q[s2, a2] - q[s, a]
+        q[s, a] += lr * td
+        return td
+
+    fails(check_sarsa_update, like_q_learning, match="Q-learning's target")
+    fails(check_sarsa_update, bootstraps, match="terminal")

@@ -38,3 +38,19 @@ def test_learned_values_on_the_optimal_path_match_q_star():
     pairs = [(s, int(np.argmax(Q_star[s]))) for s in path[:-1]]
     error = max(abs(learned[s, a] - Q_star[s, a]) for s, a in pairs)
     assert error < 1e-6
+
+
+def test_greedy_return_is_exact_by_hand_and_agrees_with_sampling():
+    from qlearn_helpers.batched import evaluate_many
+    from qlearn_helpers.oracle import greedy_return
+
+    Q, _ = value_iteration(make_env(), 1.0)
+    assert greedy_return(make_env(), Q, 99) == pytest.approx(-13)
+    falls = np.zeros((48, 4))
+    falls[36, 1] = 1
+    assert greedy_return(make_env(), falls, 20) == pytest.approx(-2000)
+    lake = make_env("FrozenLake-v1")
+    Q, _ = value_iteration(lake, 0.99)
+    exact = greedy_return(lake, Q, 100)
+    sampled = evaluate_many("FrozenLake-v1", Q, 40_000, 100, seed=3).mean()
+    assert 0.7 < exact < 0.8 and abs(exact - sampled) < 4.5 * np.sqrt(exact * (1 - exact) / 40_000)

@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from qlearn_helpers import Config, make_env, train, transition_table
-from qlearn_helpers.env import find_env_id
+from qlearn_helpers.env import find_env_id, grid_shape
 from qlearn_helpers.plots import cell_roles, moving_average, plot_q_table, training_figures
 
 
@@ -40,3 +40,25 @@ def test_q_table_plot_draws_an_arrow_per_learned_cell_and_refuses_taxi():
     plt.close("all")
     with pytest.raises(ValueError, match="not grid cells"):
         plot_q_table(np.zeros((500, 6)), make_env(find_env_id("Taxi")))
+
+
+def test_arrows_follow_each_worlds_own_action_numbers():
+    import matplotlib.pyplot as plt
+
+    for env_id, kwargs in [("CliffWalking-v1", {}), ("FrozenLake-v1", {"is_slippery": False})]:
+        env = make_env(env_id, **kwargs)
+        t = transition_table(env)
+        q = np.zeros((env.observation_space.n, 4))
+        state = 13 if env_id.startswith("Cliff") else 6  # a cell with room on every side
+        for action in range(4):
+            q[state] = 0
+            q[state, action] = 1
+            ax = plot_q_table(q, env)
+            [arrow] = [c for c in ax.get_children() if type(c).__name__ == "Annotation"]
+            (x0, y0), (x1, y1) = arrow.xyann, arrow.xy
+            cols = grid_shape(env)[1]
+            row, col = divmod(int(t.next_state[state, action, 0]), cols)
+            srow, scol = divmod(state, cols)
+            # the arrow points where the move really goes (image rows grow downwards)
+            assert np.sign(x1 - x0) == np.sign(col - scol) and np.sign(y1 - y0) == np.sign(row - srow)
+            plt.close("all")

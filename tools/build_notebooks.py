@@ -126,11 +126,13 @@ def readme_with_chapters(readme):
     return readme[:start] + "\n" + chapter_table() + "\n" + readme[end:]
 
 
-def build(run=True):
+def build(run=True, only=""):
     import os
 
     os.environ.setdefault("WANDB_MODE", "offline")  # building never needs an account
     for rel in sources():
+        if only not in rel.name:
+            continue
         py, ipynb = ROOT / rel, (ROOT / rel).with_suffix(".ipynb")
         nb = with_header(jupytext.read(py), rel.with_suffix(".ipynb"))
         jupytext.write(nb, py, fmt="py:percent")
@@ -153,4 +155,6 @@ def build(run=True):
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description="Build the notebooks (see the module docstring).")
     parser.add_argument("--no-run", action="store_true", help="do not execute lessons and solutions")
-    build(run=not parser.parse_args().no_run)
+    parser.add_argument("--only", default="", help="only notebooks whose file name contains this")
+    args = parser.parse_args()
+    build(run=not args.no_run, only=args.only)

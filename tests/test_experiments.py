@@ -1,0 +1,53 @@
+"""The reproduction of Sutton & Barto's cliff-walking comparison agrees with the book."""
+
+import numpy as np
+import pytest
+
+from qlearn_helpers import make_env, transition_table
+from qlearn_helpers.experiments import BOOK_CLIFF, alpha_sweep, compare_algorithms, evaluate_runs, grid_sweep
+from qlearn_helpers.plots import greedy_path
+
+
+@pytest.fixture(scope="module")
+def book():
+    return compare_algorithms("CliffWalking-v1", BOOK_CLIFF, n_runs=100, seed=0)
+
+
+def test_online_rewards_match_example_6_6(book):
+    # The book's figure: SARSA near -25, Q-learning near -50 once learning has settled.
+    late = {alg: r.episode_returns[:, 100:].mean() for alg, r in book.items()}
+    assert -60 < late["q_learning"] < -40
+    assert -32 < late["sarsa"] < -20
+    assert late["expected_sarsa"] > late["sarsa"] > late["q_learning"]
+
+
+def test_q_learning_takes_the_edge_and_sarsa_the_safe_path(book):
+    model = transition_table(make_env())
+    paths = {alg: greedy_path(r.Qtables.mean(axis=0), model) for alg, r in book.items()}
+    assert len(paths["q_learning"]) - 1 == 13 and 25 in paths["q_learning"]  # row 2, by the edge
+    assert len(paths["sarsa"]) - 1 > 13 and not set(range(25, 35)) & set(paths["sarsa"])
+    assert max(r.episode_lengths.max() for r in book.values()) < BOOK_CLIFF.max_steps  # cap never hit
+
+
+def test_expected_sarsa_is_best_across_step_sizes():
+    sweep = alpha_sweep("CliffWalking-v1", BOOK_CLIFF.replace(n_training_episodes=100), [0.3, 0.9],
+                        n_runs=30)
+    assert np.all(sweep["expected_sarsa"] > sweep["q_learning"])
+    assert sweep["expected_sarsa"][1] > sweep["expected_sarsa"][0]
+
+
+def test_grid_sweep_shape_and_the_cost_of_exploring():
+    table = grid_sweep("CliffWalking-v1", BOOK_CLIFF.replace(n_training_episodes=200), [0.5],
+                       [0.01, 0.4], n_runs=10)
+    assert table.shape == (1, 2) and table[0, 0] > table[0, 1]
+
+
+def test_evaluate_runs_interval_contains_the_mean_and_narrows_with_more_runs():
+    from qlearn_helpers.oracle import value_iteration
+
+    Q, _ = value_iteration(make_env("FrozenLake-v1"), 0.99)
+    few = evaluate_runs("FrozenLake-v1", np.stack([Q] * 4), 200, 100, seed=0)
+    many = evaluate_runs("FrozenLake-v1", np.stack([Q] * 64), 200, 100, seed=0)
+    for s in (few, many):
+        assert s["ci95"][0] <= s["mean"] <= s["ci95"][1]
+    assert many["ci95"][1] - many["ci95"][0] < few["ci95"][1] - few["ci95"][0]

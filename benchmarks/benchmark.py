@@ -15,6 +15,9 @@ import numpy as np
 from gymnasium.wrappers import RecordEpisodeStatistics
 
 from qlearn_helpers import Config, make_env, train
+from qlearn_helpers.batched import FEW_RUNS, train_many
+from qlearn_helpers.experiments import BOOK_CLIFF, compare_algorithms
+from qlearn_helpers.oracle import value_iteration
 
 
 def best_of(repeats, fn):
@@ -67,10 +70,31 @@ def bench_train(config, repeats):
     ]
 
 
+def bench_many(config, repeats, sizes=(1, FEW_RUNS, 100, 1000)):
+    """Rows for train_many at several numbers of runs, in agent-steps per second."""
+    rows = []
+    for n_runs in sizes:
+        seconds, result = best_of(repeats, lambda: train_many(config.env_id, config, n_runs, seed=0))
+        steps = int(result.episode_lengths.sum())
+        how = "one by one, plain Python" if n_runs <= FEW_RUNS else "in lockstep, numpy"
+        rows.append((f"train_many, {n_runs:,} runs ({how})", steps, seconds, steps / seconds))
+    return rows
+
+
 def print_table(rows, base_rate):
-    print(f"{'what':58} {'steps':>10} {'seconds':>9} {'steps/s':>12} {'x article':>10}")
+    print(f"{'what':58} {'steps':>11} {'seconds':>9} {'steps/s':>12} {'x article':>10}")
     for name, steps, seconds, rate in rows:
-        print(f"{name:58} {steps:>10,} {seconds:>9.3f} {rate:>12,.0f} {rate / base_rate:>10.2f}")
+        print(f"{name:58} {steps:>11,} {seconds:>9.3f} {rate:>12,.0f} {rate / base_rate:>10.2f}")
+
+
+def print_timings(repeats):
+    """One-off jobs of the course, timed, with their targets."""
+    book, _ = best_of(repeats, lambda: compare_algorithms("CliffWalking-v1", BOOK_CLIFF, 200))
+    env = make_env()
+    vi, _ = best_of(max(repeats, 20), lambda: value_iteration(env, 1.0))
+    print(f"{'job':58} {'seconds':>9} {'target':>10}")
+    print(f"{'Example 6.6: 3 algorithms x 200 runs x 500 episodes':58} {book:>9.3f} {'<= 2 s':>10}")
+    print(f"{'value_iteration on CliffWalking (gamma 1)':58} {vi:>9.5f} {'':>10}")
 
 
 def main():
@@ -80,9 +104,12 @@ def main():
     args = parser.parse_args()
     config = Config(n_training_episodes=args.episodes)
     base_rate, rows = bench_train(config, args.repeats)
-    print(f"CliffWalking-v1, {args.episodes:,} episodes, article hyperparameters, "
-          f"best of {args.repeats}")
+    rows += bench_many(config.replace(n_training_episodes=min(args.episodes, 500)), args.repeats)
+    print(f"CliffWalking-v1, article hyperparameters, {args.episodes:,} episodes "
+          f"(train_many: 500 per run), best of {args.repeats}")
     print_table(rows, base_rate)
+    print()
+    print_timings(args.repeats)
 
 
 if __name__ == "__main__":

@@ -22,7 +22,10 @@ def initialize_q_table(state_space, action_space):
 
 def greedy_action(Qtable, state):
     """The action with the highest value in this state (lowest index on ties)."""
-    return int(np.argmax(Qtable[state]))
+    row = Qtable[state]
+    if isinstance(row, list):  # train_many's pure-Python path keeps its tables as lists
+        return row.index(max(row))
+    return int(row.argmax())
 
 
 def epsilon_greedy(Qtable, state, epsilon, rng):
@@ -30,7 +33,7 @@ def epsilon_greedy(Qtable, state, epsilon, rng):
     if not 0 <= epsilon <= 1:
         raise QLearnError(f"epsilon must be in [0, 1], got {epsilon!r}")
     if rng.random() < epsilon:
-        return int(rng.integers(Qtable.shape[1]))
+        return int(rng.integers(len(Qtable[state])))
     return greedy_action(Qtable, state)
 
 

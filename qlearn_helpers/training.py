@@ -33,7 +33,7 @@ class TrainingResult:
     """True when Ctrl-C stopped training early; everything above is still valid."""
 
 
-def _learner(algorithm, Qtable, config, rng):
+def learner(algorithm, Qtable, config, rng):
     """A function learning from one transition: returns (td_error, next action to take)."""
     lr, gamma = config.learning_rate, config.discount_factor
     if algorithm == "sarsa":
@@ -63,7 +63,7 @@ def train(env, config, Qtable=None, *, progress=True, algorithm="q_learning"):
         Qtable = initialize_q_table(env.observation_space, env.action_space)
     check_q_table(Qtable, env)
     rng = np.random.default_rng(config.seed)
-    learn = _learner(algorithm, Qtable, config, rng)
+    learn = learner(algorithm, Qtable, config, rng)
     # TimeLimit turns max_steps into a real truncation, which the statistics wrapper then counts.
     env = RecordEpisodeStatistics(TimeLimit(env, config.max_steps),
                                   buffer_length=config.n_training_episodes)

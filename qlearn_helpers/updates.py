@@ -6,42 +6,46 @@ All three move Q[s, a] a fraction `learning_rate` of the way towards a target
 
 and differ only in how the target values the next state s'. After a terminal
 transition there is no next state, so the target is the reward alone.
+
+Qtable may be a numpy array or a list of lists (train_many's pure-Python path):
+rows are read as Qtable[state] and cells as Qtable[state][action].
 """
 
 from __future__ import annotations
 
 from .config import QLearnError
-from .policies import action_probabilities
 
 
 def move_towards(Qtable, state, action, target, learning_rate):
     """Move Q[state, action] a fraction learning_rate of the way to target; return the TD error."""
     if not 0 < learning_rate <= 1:
         raise QLearnError(f"learning_rate must be in (0, 1], got {learning_rate!r}")
-    td_error = float(target - Qtable[state, action])
-    Qtable[state, action] += learning_rate * td_error
+    row = Qtable[state]
+    td_error = float(target - row[action])
+    row[action] += learning_rate * td_error
     return td_error
 
 
 def q_learning_update(Qtable, state, action, reward, new_state, terminated,
                       learning_rate, discount_factor):
     """Q-learning: the target values s' by its best action (off-policy)."""
-    future = 0.0 if terminated else Qtable[new_state].max()
+    future = 0.0 if terminated else max(Qtable[new_state])
     return move_towards(Qtable, state, action, reward + discount_factor * future, learning_rate)
 
 
 def sarsa_update(Qtable, state, action, reward, new_state, new_action, terminated,
                  learning_rate, discount_factor):
     """SARSA: the target values s' by the action the agent will really take there (on-policy)."""
-    future = 0.0 if terminated else Qtable[new_state, new_action]
+    future = 0.0 if terminated else Qtable[new_state][new_action]
     return move_towards(Qtable, state, action, reward + discount_factor * future, learning_rate)
 
 
 def expected_sarsa_update(Qtable, state, action, reward, new_state, terminated,
                           learning_rate, discount_factor, epsilon):
     """Expected SARSA: the target values s' by the epsilon-greedy average over its actions."""
-    future = 0.0 if terminated else float(
-        action_probabilities(Qtable, new_state, epsilon) @ Qtable[new_state])
+    row = Qtable[new_state]
+    # epsilon / n on every action, plus the remaining 1 - epsilon on the greedy (maximal) one
+    future = 0.0 if terminated else epsilon / len(row) * sum(row) + (1 - epsilon) * max(row)
     return move_towards(Qtable, state, action, reward + discount_factor * future, learning_rate)
 
 

@@ -3,7 +3,7 @@ import pytest
 
 from qlearn_helpers import Config, QLearnError, evaluate_agent, make_env, train
 from qlearn_helpers.oracle import value_iteration
-from qlearn_helpers.batched import evaluate_many, td_targets, train_many
+from qlearn_helpers.batched import FEW_RUNS, evaluate_many, td_targets, train_many
 from qlearn_helpers.policies import action_probabilities
 from qlearn_helpers.updates import ALGORITHMS, expected_sarsa_update, q_learning_update, sarsa_update
 
@@ -37,22 +37,24 @@ def test_expected_target_uses_the_epsilon_greedy_probabilities():
     assert target[0] == pytest.approx(action_probabilities(rows, 0, 0.2) @ rows[0])
 
 
-def test_same_seed_same_result_other_seed_differs():
-    a = train_many("CliffWalking-v1", BOOK, 5, seed=3)
-    b = train_many("CliffWalking-v1", BOOK, 5, seed=3)
+@pytest.mark.parametrize("n_runs", [3, FEW_RUNS + 1])
+def test_same_seed_same_result_other_seed_differs(n_runs):
+    a = train_many("CliffWalking-v1", BOOK, n_runs, seed=3)
+    b = train_many("CliffWalking-v1", BOOK, n_runs, seed=3)
     np.testing.assert_array_equal(a.Qtables, b.Qtables)
     np.testing.assert_array_equal(a.episode_returns, b.episode_returns)
-    c = train_many("CliffWalking-v1", BOOK, 5, seed=4)
+    c = train_many("CliffWalking-v1", BOOK, n_runs, seed=4)
     assert not np.array_equal(a.episode_returns, c.episode_returns)
 
 
-def test_runs_are_independent_and_keep_the_rules():
-    r = train_many("CliffWalking-v1", BOOK.replace(max_steps=60), 40, seed=0)
-    assert r.Qtables.shape == (40, 48, 4) and r.episode_returns.shape == (40, 100)
+@pytest.mark.parametrize("n_runs", [FEW_RUNS, 40])
+def test_runs_are_independent_and_keep_the_rules(n_runs):
+    r = train_many("CliffWalking-v1", BOOK.replace(max_steps=60), n_runs, seed=0)
+    assert r.Qtables.shape == (n_runs, 48, 4) and r.episode_returns.shape == (n_runs, 100)
     assert r.episode_lengths.min() >= 13 and r.episode_lengths.max() <= 60
     falls = (r.episode_lengths + r.episode_returns) / -99  # -1 a step, -100 instead for a fall
     np.testing.assert_allclose(falls, np.round(falls))
-    assert len({row.tobytes() for row in r.episode_returns}) == 40
+    assert len({row.tobytes() for row in r.episode_returns}) == n_runs
 
 
 def block_means(returns, size):
@@ -61,15 +63,23 @@ def block_means(returns, size):
     return returns[:, : n_episodes // size * size].reshape(n_runs, -1, size).mean(axis=2)
 
 
+def many_returns(config, algorithm, n_runs, batches):
+    """Returns of batches x n_runs runs of train_many, each batch with its own seed."""
+    return np.concatenate([train_many("CliffWalking-v1", config, n_runs, algorithm=algorithm,
+                                      seed=100 + b).episode_returns for b in range(batches)])
+
+
+@pytest.mark.parametrize("n_runs, batches", [(300, 1), (FEW_RUNS, 6)],
+                         ids=["lockstep", "one-by-one"])
 @pytest.mark.parametrize("algorithm, config", [
     ("q_learning", BOOK), ("sarsa", BOOK), ("expected_sarsa", BOOK),
     ("q_learning", Config(n_training_episodes=150, decay_rate=0.01)),
 ])
-def test_statistics_agree_with_train(algorithm, config):
+def test_statistics_agree_with_train(algorithm, config, n_runs, batches):
     env = make_env()
     single = np.array([train(env, config.replace(seed=s), progress=False, algorithm=algorithm)
                        .episode_returns for s in range(24)])
-    many = train_many("CliffWalking-v1", config, 300, algorithm=algorithm, seed=1).episode_returns
+    many = many_returns(config, algorithm, n_runs, batches)
     a, b = block_means(single, 25), block_means(many, 25)
     se = np.sqrt(a.var(axis=0, ddof=1) / len(a) + b.var(axis=0, ddof=1) / len(b))
     z = np.abs(a.mean(axis=0) - b.mean(axis=0)) / se
@@ -84,9 +94,17 @@ def test_greedy_evaluation_agrees_with_evaluate_agent_on_a_slippery_lake():
     assert 0.5 < wins_many < 0.9 and abs(wins_single - wins_many) < 4.5 * se, (wins_single, wins_many)
 
 
-def test_slippery_cliff_trains_and_stays_within_the_step_cap():
-    r = train_many("CliffWalkingSlippery-v1", Config(n_training_episodes=30, max_steps=80), 8)
-    assert r.episode_lengths.max() <= 80 and r.Qtables.any()
+@pytest.mark.parametrize("n_runs", [FEW_RUNS, FEW_RUNS + 4])
+def test_slippery_lake_statistics_agree_between_the_two_paths_and_train(n_runs):
+    config = Config(n_training_episodes=300, max_steps=100, learning_rate=0.1, decay_rate=0.01)
+    lake = make_env("FrozenLake-v1")
+    single = np.array([train(lake, config.replace(seed=s), progress=False).episode_returns
+                       for s in range(16)]).mean(axis=1)
+    many = np.concatenate([train_many("FrozenLake-v1", config, n_runs, seed=b).episode_returns
+                           for b in range(3)]).mean(axis=1)
+    se = np.sqrt(single.var(ddof=1) / len(single) + many.var(ddof=1) / len(many))
+    assert abs(single.mean() - many.mean()) < 4.5 * se
+    assert train_many("FrozenLake-v1", config, n_runs).episode_lengths.max() <= 100
 
 
 def test_q_learning_learns_the_optimum_in_every_run():

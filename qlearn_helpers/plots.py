@@ -99,16 +99,17 @@ def plot_q_table(Qtable, env, ax=None, title="max Q per state and greedy action"
     cmap = plt.get_cmap("viridis").with_extremes(bad="lightgrey")
     image = ax.imshow(values, cmap=cmap)
     ax.figure.colorbar(image, ax=ax, shrink=0.8, label="max Q")
-    for s, role in enumerate(roles):
-        row, col = divmod(s, shape[1])
-        if role in ("goal", "end"):
-            ax.text(col, row, "G" if role == "goal" else "H", ha="center", va="center",
-                    fontsize=12, weight="bold")
-        elif role == "stand" and arrows and Qtable[s].any():
-            dx, dy = arrows_of[int(np.argmax(Qtable[s]))]
-            ax.annotate("", xy=(col + 0.35 * dx, row - 0.35 * dy),
-                        xytext=(col - 0.35 * dx, row + 0.35 * dy),
-                        arrowprops=dict(arrowstyle="->", color="white", lw=1.5))
+    for s in np.flatnonzero(np.isin(roles, ("goal", "end"))):
+        row, col = divmod(int(s), shape[1])
+        ax.text(col, row, "G" if roles[s] == "goal" else "H", ha="center", va="center",
+                fontsize=12, weight="bold")
+    learned = np.flatnonzero((roles == "stand") & np.abs(Qtable).any(axis=1)) if arrows else []
+    if len(learned):
+        rows, cols = np.divmod(learned, shape[1])
+        dx, dy = np.array([arrows_of[a] for a in Qtable[learned].argmax(axis=1)]).T
+        # One quiver for all arrows; rows grow downwards on an image, hence -dy.
+        ax.quiver(cols, rows, dx, -dy, angles="xy", scale_units="xy", scale=1 / 0.7,
+                  pivot="middle", color="white", width=0.006)
     ax.set(title=title, xticks=range(shape[1]), yticks=range(shape[0]))
     return ax
 

@@ -29,6 +29,12 @@ def test_training_figures_are_the_three_panels_with_their_window():
     assert line.get_ydata()[0] == pytest.approx(result.episode_returns.mean())
 
 
+def arrows_of(ax):
+    from matplotlib.quiver import Quiver
+
+    return [c for c in ax.collections if isinstance(c, Quiver)]
+
+
 def test_q_table_plot_draws_an_arrow_per_learned_cell_and_refuses_taxi():
     import matplotlib.pyplot as plt
 
@@ -36,7 +42,8 @@ def test_q_table_plot_draws_an_arrow_per_learned_cell_and_refuses_taxi():
     q = np.zeros((48, 4))
     q[36, 0] = q[24, 1] = 1.0
     ax = plot_q_table(q, env)
-    assert len([c for c in ax.get_children() if type(c).__name__ == "Annotation"]) == 2
+    [quiver] = arrows_of(ax)
+    assert quiver.N == 2
     plt.close("all")
     with pytest.raises(ValueError, match="not grid cells"):
         plot_q_table(np.zeros((500, 6)), make_env(find_env_id("Taxi")))
@@ -54,11 +61,11 @@ def test_arrows_follow_each_worlds_own_action_numbers():
             q[state] = 0
             q[state, action] = 1
             ax = plot_q_table(q, env)
-            [arrow] = [c for c in ax.get_children() if type(c).__name__ == "Annotation"]
-            (x0, y0), (x1, y1) = arrow.xyann, arrow.xy
+            [quiver] = arrows_of(ax)
+            dx, dy = float(quiver.U[0]), float(quiver.V[0])  # in data units: rows grow downwards
             cols = grid_shape(env)[1]
             row, col = divmod(int(t.next_state[state, action, 0]), cols)
             srow, scol = divmod(state, cols)
             # the arrow points where the move really goes (image rows grow downwards)
-            assert np.sign(x1 - x0) == np.sign(col - scol) and np.sign(y1 - y0) == np.sign(row - srow)
+            assert np.sign(dx) == np.sign(col - scol) and np.sign(dy) == np.sign(row - srow)
             plt.close("all")

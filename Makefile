@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 ARGS ?=
 
-.PHONY: run test lab bench notebooks clean
+.PHONY: run test lab bench notebooks screenshots clean
 
 $(STAMP): requirements.txt requirements-dev.txt pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -26,6 +26,11 @@ bench: $(STAMP)  ## speed figures (not a test)
 
 notebooks: $(STAMP)  ## rebuild .ipynb twins with outputs, exercises and the README chapter table
 	$(PY) tools/build_notebooks.py
+
+screenshots: $(STAMP)  ## run the browser tests and keep their screenshots for the README
+	$(PY) -m pytest tests/test_browser.py
+	mkdir -p docs/screenshots
+	cp test-artifacts/screenshots/notebooks__05_evaluation.png test-artifacts/screenshots/notebooks__06_sarsa_vs_q_learning.png test-artifacts/screenshots/explorer_after_slider.png test-artifacts/screenshots/solutions__04_training.png docs/screenshots/
 
 clean:
 	rm -rf $(VENV) runs wandb test-artifacts

@@ -13,62 +13,6 @@ if "google.colab" in sys.modules:
                     "qlearn-course @ git+https://github.com/qlearn-course/qlearn-course@main"], check=True)
 
 # %% [markdown]
-# [![Open In Colab](https://colab.research.google.com/assets/colab-badge.svg)](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/solutions/02_q_table.ipynb)
-
-# %%
-# Set-up. In Google Colab this installs the course's helpers (a few seconds, no restart:
-# Colab's own ipywidgets 7 and gymnasium already fit). Elsewhere it does nothing.
-import sys
-
-if "google.colab" in sys.modules:
-    import subprocess
-
-    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet",
-                    "qlearn-course @ git+https://github.com/qlearn-course/qlearn-course@main"], check=True)
-
-# %% [markdown]
-# [![Open In Colab](https://colab.research.google.com/assets/colab-badge.svg)](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/solutions/02_q_table.ipynb)
-
-# %%
-# Set-up. In Google Colab this installs the course's helpers (a few seconds, no restart:
-# Colab's own ipywidgets 7 and gymnasium already fit). Elsewhere it does nothing.
-import sys
-
-if "google.colab" in sys.modules:
-    import subprocess
-
-    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet",
-                    "qlearn-course @ git+https://github.com/qlearn-course/qlearn-course@main"], check=True)
-
-# %% [markdown]
-# [![Open In Colab](https://colab.research.google.com/assets/colab-badge.svg)](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/solutions/02_q_table.ipynb)
-
-# %%
-# Set-up. In Google Colab this installs the course's helpers (a few seconds, no restart:
-# Colab's own ipywidgets 7 and gymnasium already fit). Elsewhere it does nothing.
-import sys
-
-if "google.colab" in sys.modules:
-    import subprocess
-
-    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet",
-                    "qlearn-course @ git+https://github.com/qlearn-course/qlearn-course@main"], check=True)
-
-# %% [markdown]
-# [![Open In Colab](https://colab.research.google.com/assets/colab-badge.svg)](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/solutions/02_q_table.ipynb)
-
-# %%
-# Set-up. In Google Colab this installs the course's helpers (a few seconds, no restart:
-# Colab's own ipywidgets 7 and gymnasium already fit). Elsewhere it does nothing.
-import sys
-
-if "google.colab" in sys.modules:
-    import subprocess
-
-    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet",
-                    "qlearn-course @ git+https://github.com/qlearn-course/qlearn-course@main"], check=True)
-
-# %% [markdown]
 # # Exercise 2 — Initialise the Q-table
 #
 # Write `initialize_q_table(state_space, action_space)`: it returns a numpy array of zeros with

@@ -13,48 +13,6 @@ if "google.colab" in sys.modules:
                     "qlearn-course @ git+https://github.com/qlearn-course/qlearn-course@main"], check=True)
 
 # %% [markdown]
-# [![Open In Colab](https://colab.research.google.com/assets/colab-badge.svg)](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/notebooks/01_environment.ipynb)
-
-# %%
-# Set-up. In Google Colab this installs the course's helpers (a few seconds, no restart:
-# Colab's own ipywidgets 7 and gymnasium already fit). Elsewhere it does nothing.
-import sys
-
-if "google.colab" in sys.modules:
-    import subprocess
-
-    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet",
-                    "qlearn-course @ git+https://github.com/qlearn-course/qlearn-course@main"], check=True)
-
-# %% [markdown]
-# [![Open In Colab](https://colab.research.google.com/assets/colab-badge.svg)](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/notebooks/01_environment.ipynb)
-
-# %%
-# Set-up. In Google Colab this installs the course's helpers (a few seconds, no restart:
-# Colab's own ipywidgets 7 and gymnasium already fit). Elsewhere it does nothing.
-import sys
-
-if "google.colab" in sys.modules:
-    import subprocess
-
-    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet",
-                    "qlearn-course @ git+https://github.com/qlearn-course/qlearn-course@main"], check=True)
-
-# %% [markdown]
-# [![Open In Colab](https://colab.research.google.com/assets/colab-badge.svg)](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/notebooks/01_environment.ipynb)
-
-# %%
-# Set-up. In Google Colab this installs the course's helpers (a few seconds, no restart:
-# Colab's own ipywidgets 7 and gymnasium already fit). Elsewhere it does nothing.
-import sys
-
-if "google.colab" in sys.modules:
-    import subprocess
-
-    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet",
-                    "qlearn-course @ git+https://github.com/qlearn-course/qlearn-course@main"], check=True)
-
-# %% [markdown]
 # # Chapter 1 — The CliffWalking environment
 #
 # **In this chapter you will**

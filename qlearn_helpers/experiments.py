@@ -55,5 +55,5 @@ def evaluate_runs(env_id, Qtables, n_episodes, max_steps, seed=0, z=1.96, **env_
     run_means = returns.mean(axis=1)
     half = z * run_means.std(ddof=1) / np.sqrt(len(run_means)) if len(run_means) > 1 else 0.0
     mean = float(returns.mean())
-    return {"mean": mean, "std": float(returns.std()), "ci95": (mean - half, mean + half),
+    return {"mean": mean, "std": float(returns.std()), "ci95": (float(mean - half), float(mean + half)),
             "runs": len(run_means), "episodes_per_run": n_episodes}

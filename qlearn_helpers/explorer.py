@@ -10,7 +10,6 @@ import io
 import time
 from dataclasses import dataclass
 
-import numpy as np
 from matplotlib.figure import Figure
 
 from .batched import train_many
@@ -21,7 +20,7 @@ from .plots import plot_learning_curves, plot_q_table
 from .updates import ALGORITHMS
 
 WORLDS = {
-    "CliffWalking": ("CliffWalking-v1", {}, 200, (-200, 0)),
+    "CliffWalking": ("CliffWalking-v1", {}, 99, (-200, 0)),
     "CliffWalking, slippery": ("CliffWalkingSlippery-v1", {}, 200, (-400, 0)),
     "FrozenLake, slippery": ("FrozenLake-v1", {}, 100, (0, 1)),
     "FrozenLake, not slippery": ("FrozenLake-v1", {"is_slippery": False}, 100, (0, 1)),
@@ -98,11 +97,12 @@ class Explorer:
         import ipywidgets as w
 
         self.settings = Settings(**settings)
-        s, slider = self.settings, {"continuous_update": False, "style": {"description_width": "110px"}}
+        s, look = self.settings, {"style": {"description_width": "110px"}}
+        slider = {"continuous_update": False, **look}  # retrain when a slider is let go
         self.controls = {
-            "world": w.Dropdown(options=list(WORLDS), value=s.world, description="world", **slider),
+            "world": w.Dropdown(options=list(WORLDS), value=s.world, description="world", **look),
             "algorithm": w.Dropdown(options=ALGORITHMS, value=s.algorithm, description="algorithm",
-                                    **slider),
+                                    **look),
             "learning_rate": w.FloatSlider(value=s.learning_rate, min=0.05, max=1.0, step=0.05,
                                            description="alpha", **slider),
             "discount_factor": w.FloatSlider(value=s.discount_factor, min=0.5, max=1.0, step=0.01,

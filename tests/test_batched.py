@@ -2,10 +2,15 @@ import numpy as np
 import pytest
 
 from qlearn_helpers import Config, QLearnError, evaluate_agent, make_env, train
-from qlearn_helpers.oracle import value_iteration
 from qlearn_helpers.batched import FEW_RUNS, evaluate_many, td_targets, train_many
+from qlearn_helpers.oracle import value_iteration
 from qlearn_helpers.policies import action_probabilities
-from qlearn_helpers.updates import ALGORITHMS, expected_sarsa_update, q_learning_update, sarsa_update
+from qlearn_helpers.updates import (
+    ALGORITHMS,
+    expected_sarsa_update,
+    q_learning_update,
+    sarsa_update,
+)
 
 BOOK = Config(n_training_episodes=100, learning_rate=0.5, discount_factor=1.0, min_epsilon=0.1,
               max_epsilon=0.1, decay_rate=0.0, max_steps=500)

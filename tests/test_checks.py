@@ -3,11 +3,24 @@
 import numpy as np
 import pytest
 
-from qlearn_helpers import Config, decay_epsilon, epsilon_greedy, evaluate_agent, initialize_q_table
-from qlearn_helpers import q_learning_update, train
-from qlearn_helpers.checks import (ExerciseError, check_decay_epsilon, check_epsilon_greedy,
-                                   check_evaluate_agent, check_initialize_q_table,
-                                   check_q_learning_update, check_train)
+from qlearn_helpers import (
+    Config,
+    decay_epsilon,
+    epsilon_greedy,
+    evaluate_agent,
+    initialize_q_table,
+    q_learning_update,
+    train,
+)
+from qlearn_helpers.checks import (
+    ExerciseError,
+    check_decay_epsilon,
+    check_epsilon_greedy,
+    check_evaluate_agent,
+    check_initialize_q_table,
+    check_q_learning_update,
+    check_train,
+)
 
 
 def not_written(*args):

@@ -78,7 +78,8 @@ def test_online_without_a_key_fails_fast_instead_of_prompting(tmp_path):
 
 def test_article_preset_and_flag_overrides():
     parser = build_parser()
-    assert config_from_args(parser.parse_args(["train", "--preset", "article"])).n_training_episodes == 100_000
+    article = config_from_args(parser.parse_args(["train", "--preset", "article"]))
+    assert article.n_training_episodes == 100_000
     quick = config_from_args(parser.parse_args(["train", "--decay-rate", "0.01"]))
     assert quick.n_training_episodes == 2_000 and quick.decay_rate == 0.01
 

@@ -4,7 +4,13 @@ import numpy as np
 import pytest
 
 from qlearn_helpers import make_env, transition_table
-from qlearn_helpers.experiments import BOOK_CLIFF, alpha_sweep, compare_algorithms, evaluate_runs, grid_sweep
+from qlearn_helpers.experiments import (
+    BOOK_CLIFF,
+    alpha_sweep,
+    compare_algorithms,
+    evaluate_runs,
+    grid_sweep,
+)
 from qlearn_helpers.plots import greedy_path
 
 

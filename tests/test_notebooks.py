@@ -40,6 +40,7 @@ def test_ipynb_and_py_twins_are_in_sync(rel):
 def test_header_is_the_current_badge_and_setup(rel):
     nb = nbformat.read(ROOT / rel, as_version=4)
     assert cells(nb)[:2] == [(c.cell_type, c.source.strip()) for c in build.header_cells(rel)]
+    assert sum(build.is_header(c) for c in nb.cells) == 2, "the header must appear once"
     assert build.colab_url(rel).endswith(rel.as_posix())
 
 

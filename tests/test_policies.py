@@ -4,7 +4,13 @@ import numpy as np
 import pytest
 from gymnasium.spaces import Discrete
 
-from qlearn_helpers import QLearnError, decay_epsilon, epsilon_greedy, greedy_action, initialize_q_table
+from qlearn_helpers import (
+    QLearnError,
+    decay_epsilon,
+    epsilon_greedy,
+    greedy_action,
+    initialize_q_table,
+)
 from qlearn_helpers.policies import action_probabilities
 
 

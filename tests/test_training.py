@@ -4,7 +4,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from qlearn_helpers import Config, QLearnError, evaluate_agent, make_env, train
+from qlearn_helpers import Config, QLearnError, evaluate_agent, train
 
 
 def reference_q_learning(config):

@@ -27,7 +27,6 @@ REPO = "qlearn-course/qlearn-course"
 """GitHub owner/name of the course: the badges and the Colab install read it from here only."""
 BRANCH = "main"
 SOURCE_DIRS = ("notebooks", "solutions")
-HEADER_TAG = "course-header"
 
 SETUP = '''# Set-up. In Google Colab this installs the course's helpers (a few seconds, no restart:
 # Colab's own ipywidgets 7 and gymnasium already fit). Elsewhere it does nothing.
@@ -57,15 +56,18 @@ def badge(path):
 
 def header_cells(relative_ipynb):
     """The badge cell and the set-up cell every lesson, solution and exercise starts with."""
-    meta = {"tags": [HEADER_TAG]}
-    return [nbformat.v4.new_markdown_cell(badge(relative_ipynb), metadata=meta),
-            nbformat.v4.new_code_cell(SETUP.format(repo=REPO, branch=BRANCH), metadata=dict(meta))]
+    return [nbformat.v4.new_markdown_cell(badge(relative_ipynb)),
+            nbformat.v4.new_code_cell(SETUP.format(repo=REPO, branch=BRANCH))]
+
+
+def is_header(cell):
+    """True for a badge or set-up cell (recognised by their text: py:percent drops cell tags)."""
+    return cell.source.startswith(("[![Open In Colab]", SETUP.splitlines()[0]))
 
 
 def with_header(nb, relative_ipynb):
     """nb with its header cells replaced by (or preceded with) the current ones."""
-    body = [c for c in nb.cells if HEADER_TAG not in c.get("metadata", {}).get("tags", [])]
-    nb.cells = header_cells(relative_ipynb) + body
+    nb.cells = header_cells(relative_ipynb) + [c for c in nb.cells if not is_header(c)]
     return nb
 
 

@@ -1,0 +1,210 @@
+"""The course as a learner meets it: JupyterLab in Debian's Chromium, driven by Playwright.
+
+Each lesson and solution is opened in a real JupyterLab, run with "Restart Kernel and
+Run All Cells" through the menus, saved, and checked: no cell errors, every plot shows
+as an image, every widget as a widget (not as its text repr). The explorer's alpha
+slider is moved and its figure must change. Screenshots go to test-artifacts/.
+"""
+
+import os
+import re
+import secrets
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+from pathlib import Path
+
+import nbformat
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+CHROMIUM = Path("/usr/bin/chromium")
+CHROMIUM_FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                  "--disable-component-update", "--disable-sync", "--no-first-run"]
+SCREENSHOTS = ROOT / "test-artifacts" / "screenshots"
+NOTEBOOKS = sorted(p.relative_to(ROOT) for d in ("notebooks", "solutions")
+                   for p in (ROOT / d).glob("*.ipynb"))
+WIDGET_REPRS = ("interactive(children=", "VBox(children=", "HBox(children=", "FloatProgress(",
+                "HTML(value=", "Image(value=")
+SETTINGS = {  # JupyterLab user settings: no news or update pop-ups, every cell in the DOM
+    "@jupyterlab/apputils-extension/notification": {"fetchNews": "false", "checkForUpdates": False},
+    "@jupyterlab/notebook-extension/tracker": {"windowingMode": "none"},
+}
+
+if not CHROMIUM.exists():
+    if os.environ.get("CI"):
+        raise RuntimeError("CI needs /usr/bin/chromium: .ci/run installs Debian's chromium package")
+    pytest.skip("needs Debian's chromium at /usr/bin/chromium (apt-get install chromium)",
+                allow_module_level=True)
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def lab(tmp_path_factory):
+    """A JupyterLab server on 127.0.0.1 with its own settings, serving a copy of the notebooks."""
+    import json
+
+    home = tmp_path_factory.mktemp("lab")
+    root = home / "course"
+    for rel in NOTEBOOKS:  # a copy: running and saving in Lab never touches the repository
+        (root / rel.parent).mkdir(parents=True, exist_ok=True)
+        shutil.copy(ROOT / rel, root / rel)
+    for name, values in SETTINGS.items():
+        path = home / "settings" / f"{name}.jupyterlab-settings"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(values))
+    port, token = free_port(), secrets.token_hex(16)
+    env = {**os.environ, "JUPYTER_CONFIG_DIR": str(home / "config"),
+           "JUPYTER_RUNTIME_DIR": str(home / "runtime"), "WANDB_MODE": "offline"}
+    env.pop("MPLBACKEND", None)  # the kernel draws inline, as for a learner
+    server = subprocess.Popen(
+        [sys.executable, "-m", "jupyterlab", "--no-browser", "--allow-root", "--ip=127.0.0.1",
+         f"--port={port}", f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={root}",
+         f"--LabApp.user_settings_dir={home / 'settings'}",
+         f"--LabApp.workspaces_dir={home / 'workspaces'}"],
+        env=env, stdout=open(home / "server.log", "w"), stderr=subprocess.STDOUT,
+        start_new_session=True)
+    url = f"http://127.0.0.1:{port}"
+    try:
+        deadline = time.time() + 90
+        while True:
+            try:
+                urllib.request.urlopen(f"{url}/api/status?token={token}", timeout=2)
+                break
+            except OSError:
+                if server.poll() is not None or time.time() > deadline:
+                    raise RuntimeError((home / "server.log").read_text()[-3000:])
+                time.sleep(0.5)
+        yield {"url": url, "token": token, "root": root}
+    finally:
+        os.killpg(server.pid, signal.SIGTERM)
+        try:
+            server.wait(20)
+        except subprocess.TimeoutExpired:
+            os.killpg(server.pid, signal.SIGKILL)
+
+
+@pytest.fixture(scope="module")
+def browser():
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        chromium = p.chromium.launch(executable_path=str(CHROMIUM), headless=True,
+                                     args=CHROMIUM_FLAGS)
+        try:
+            yield chromium
+        finally:
+            chromium.close()
+
+
+@pytest.fixture
+def page(browser, lab):
+    page = browser.new_page(viewport={"width": 1400, "height": 1000})
+    yield page
+    page.close()
+    shut_down_kernels(lab)
+
+
+def shut_down_kernels(lab):
+    import json
+
+    query = f"?token={lab['token']}"
+    sessions = json.load(urllib.request.urlopen(f"{lab['url']}/api/sessions{query}"))
+    for session in sessions:
+        request = urllib.request.Request(f"{lab['url']}/api/sessions/{session['id']}{query}",
+                                         method="DELETE")
+        urllib.request.urlopen(request)
+
+
+def menu(page, top, item):
+    page.locator(".lm-MenuBar-itemLabel", has_text=re.compile(f"^{top}$")).click()
+    page.locator(".lm-Menu-itemLabel", has_text=item).click()
+
+
+def open_and_run_all(page, lab, rel):
+    """Open rel in Lab, pick the kernel if asked, restart and run all cells, save; return the saved nb."""
+    # reset: start from an empty workspace, without the tabs of earlier tests
+    page.goto(f"{lab['url']}/lab/tree/{rel.as_posix()}?reset&token={lab['token']}")
+    page.wait_for_selector(".jp-NotebookPanel .jp-Cell", state="attached", timeout=90_000)
+    select_kernel = page.locator(".jp-Dialog", has_text="Select Kernel")
+    if select_kernel.count():
+        select_kernel.locator(".jp-mod-accept").click()
+    page.wait_for_selector(".jp-StatusBar-TextItem:has-text('Idle')", timeout=90_000)
+    menu(page, "Run", "Restart Kernel and Run All Cells…")
+    page.locator(".jp-Dialog .jp-mod-accept").click()
+    prompts = "[...document.querySelectorAll('.jp-NotebookPanel:not(.lm-mod-hidden) .jp-InputPrompt')]"
+    page.wait_for_function(f"() => {prompts}.some(e => e.textContent.includes('*'))", timeout=60_000)
+    page.wait_for_function(f"() => !{prompts}.some(e => e.textContent.includes('*'))",
+                           timeout=400_000)
+    page.keyboard.press("Control+s")
+    page.wait_for_function("() => !document.querySelector('.lm-TabBar-tab.lm-mod-current.jp-mod-dirty')",
+                           timeout=30_000)
+    return nbformat.read(lab["root"] / rel, as_version=4)
+
+
+def outputs(nb):
+    return [o for c in nb.cells if c.cell_type == "code" for o in c.outputs]
+
+
+def screenshot(page, rel):
+    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
+    first = page.locator(".jp-NotebookPanel:not(.lm-mod-hidden) .jp-OutputArea-output img").first
+    if first.count():
+        first.scroll_into_view_if_needed()
+    page.screenshot(path=SCREENSHOTS / f"{rel.parent.name}__{rel.stem}.png")
+
+
+@pytest.mark.timeout(600)
+@pytest.mark.parametrize("rel", NOTEBOOKS, ids=str)
+def test_notebook_runs_in_jupyterlab(page, lab, rel):
+    nb = open_and_run_all(page, lab, rel)
+    code = [c for c in nb.cells if c.cell_type == "code" and c.source.strip()]
+    assert all(c.execution_count for c in code), "every code cell ran"
+    errors = [f"{o.ename}: {o.evalue}" for o in outputs(nb) if o.output_type == "error"]
+    assert not errors, errors
+
+    panel = page.locator(".jp-NotebookPanel:not(.lm-mod-hidden)")
+    n_plots = sum("image/png" in o.get("data", {}) for o in outputs(nb))
+    images = panel.locator(".jp-RenderedImage img")
+    assert images.count() >= n_plots, "every plot shows as an image (plus those inside widgets)"
+    assert all(images.nth(i).evaluate("img => img.complete && img.naturalWidth > 0")
+               for i in range(images.count()))
+
+    n_widgets = sum("application/vnd.jupyter.widget-view+json" in o.get("data", {})
+                    for o in outputs(nb))
+    text = panel.locator(".jp-OutputArea").all_inner_texts()
+    assert not [r for r in WIDGET_REPRS if any(r in t for t in text)], "a widget showed as text"
+    if n_widgets:
+        assert panel.locator(".jp-OutputArea-output .jupyter-widgets").count() >= 1
+    screenshot(page, rel)
+
+
+@pytest.mark.timeout(300)
+def test_moving_the_explorers_slider_redraws_its_figure(page, lab):
+    rel = Path("notebooks/08_explorer.ipynb")
+    open_and_run_all(page, lab, rel)
+    picture = page.locator("img.widget-image")
+    page.wait_for_function("() => document.querySelector('img.widget-image')?.src", timeout=60_000)
+    before = picture.get_attribute("src")
+    status = page.locator(".widget-html").first.inner_text()
+    alpha = page.locator(".widget-slider", has=page.locator(".widget-label", has_text=re.compile("^alpha$")))
+    readout = alpha.locator(".widget-readout").inner_text()
+    handle = alpha.locator(".noUi-handle, .ui-slider-handle").first  # ipywidgets 8 / 7
+    handle.focus()
+    page.keyboard.press("ArrowRight")
+    page.wait_for_function("before => document.querySelector('img.widget-image').src !== before",
+                           arg=before, timeout=60_000)
+    assert alpha.locator(".widget-readout").inner_text() != readout
+    assert "retrained in" in status
+    picture.scroll_into_view_if_needed()
+    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=SCREENSHOTS / "explorer_after_slider.png")

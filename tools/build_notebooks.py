@@ -15,6 +15,7 @@
 from __future__ import annotations
 
 import argparse
+import hashlib
 import re
 import sys
 from pathlib import Path
@@ -87,6 +88,13 @@ def exercise_from(solution_nb, relative_ipynb):
     return with_header(nb, relative_ipynb)
 
 
+def stable_ids(nb):
+    """Give every cell an id derived from its position and text, so rebuilds do not churn diffs."""
+    for i, cell in enumerate(nb.cells):
+        cell.id = hashlib.sha1(f"{i}:{cell.source}".encode()).hexdigest()[:8]
+    return nb
+
+
 def sources():
     """Every lesson and solution source, as paths relative to the root."""
     return sorted(p.relative_to(ROOT) for d in SOURCE_DIRS for p in (ROOT / d).glob("*.py"))
@@ -140,6 +148,7 @@ def build(run=True, only=""):
         jupytext.write(nb, py, fmt="py:percent")
         nb = jupytext.read(py)
         nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+        stable_ids(nb)
         if run:
             print(f"executing {rel}", file=sys.stderr)
             nb = execute(nb, py.parent)
@@ -149,7 +158,7 @@ def build(run=True, only=""):
             exercise = exercise_from(nb, target.relative_to(ROOT).with_suffix(".ipynb"))
             target.parent.mkdir(exist_ok=True)
             jupytext.write(exercise, target, fmt="py:percent")
-            nbformat.write(jupytext.read(target), target.with_suffix(".ipynb"))
+            nbformat.write(stable_ids(jupytext.read(target)), target.with_suffix(".ipynb"))
     readme = ROOT / "README.md"
     readme.write_text(readme_with_chapters(readme.read_text()))
 

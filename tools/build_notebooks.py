@@ -1,7 +1,7 @@
 """Build the course's notebooks from their py:percent sources.
 
     python tools/build_notebooks.py            # everything below, in order
-    python tools/build_notebooks.py --no-run   # skip executing (sources and exercises only)
+    python tools/build_notebooks.py --no-run   # no executing: outputs of unchanged cells are kept
 
 1. Refresh the first two cells of every lesson and solution: the "Open in Colab"
    badge and the Colab set-up cell (the repository is named once, in REPO).
@@ -22,6 +22,7 @@ from pathlib import Path
 
 import jupytext
 import nbformat
+from jupytext.combine import combine_inputs_with_outputs
 
 ROOT = Path(__file__).resolve().parents[1]
 REPO = "qlearn-course/qlearn-course"
@@ -152,6 +153,8 @@ def build(run=True, only=""):
         if run:
             print(f"executing {rel}", file=sys.stderr)
             nb = execute(nb, py.parent)
+        elif ipynb.exists():  # keep the outputs already there for the cells that did not change
+            nb = stable_ids(combine_inputs_with_outputs(nb, nbformat.read(ipynb, as_version=4)))
         nbformat.write(nb, ipynb)
         if rel.parts[0] == "solutions":
             target = ROOT / "exercises" / rel.name

@@ -33,8 +33,9 @@ def find_env_id(prefix):
 
 def _check_pygame():
     if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
-        # Drawing into an off-screen surface needs no window; without this SDL complains.
+        # Drawing into an off-screen surface needs no window or sound; without these SDL complains.
         os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+        os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
     try:
         import pygame  # noqa: F401
     except ImportError:

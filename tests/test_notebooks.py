@@ -100,3 +100,12 @@ def test_a_blank_exercise_fails_every_check_with_the_friendly_message(rel, tmp_p
 def test_readme_chapter_table_is_current():
     readme = (ROOT / "README.md").read_text()
     assert build.readme_with_chapters(readme) == readme, "run `make notebooks`"
+
+
+def test_the_repository_is_named_the_same_everywhere():
+    import re
+
+    named = re.findall(r"github(?:\.com)?/([\w.-]+/[\w.-]+?)(?:/blob|@|\.git|\"|\)|/?\s)",
+                       (ROOT / "README.md").read_text())
+    assert len(named) > 10  # the Colab badges and the pip line
+    assert set(named) == {build.REPO}

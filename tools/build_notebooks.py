@@ -122,12 +122,12 @@ def chapter_table():
                     if c.cell_type == "markdown" and c.source.startswith("# "))
         title = text.splitlines()[0].lstrip("# ").strip()
         goals = [line[2:].rstrip(";.") for line in text.splitlines() if line.startswith("- ")]
-        links = [f"[lesson]({colab_url(lesson.relative_to(ROOT).with_suffix('.ipynb'))})"]
+        links = [f"lesson {badge(lesson.relative_to(ROOT).with_suffix('.ipynb'))}"]
         exercise = ROOT / "exercises" / lesson.name
         if exercise.exists():
-            links.append(f"[exercise]({colab_url(exercise.relative_to(ROOT).with_suffix('.ipynb'))})")
+            links.append(f"exercise {badge(exercise.relative_to(ROOT).with_suffix('.ipynb'))}")
         rows.append(f"| [{title}](notebooks/{lesson.stem}.ipynb) | {'; '.join(goals)} | "
-                    f"{' · '.join(links)} |")
+                    f"{'<br>'.join(links)} |")
     return "\n".join(rows)
 
 

@@ -18,8 +18,8 @@ run: $(STAMP)  ## train, evaluate, write plots/GIF/Q-table/JSON and an offline W
 test: $(STAMP)  ## every test
 	$(PY) -m pytest
 
-lab: $(STAMP)  ## JupyterLab on the course
-	$(VENV)/bin/jupyter lab
+lab: $(STAMP)  ## JupyterLab on the course (as root, Jupyter insists on --allow-root)
+	$(VENV)/bin/jupyter lab $(if $(filter 0,$(shell id -u)),--allow-root,)
 
 bench: $(STAMP)  ## speed figures (not a test)
 	$(PY) benchmarks/benchmark.py

@@ -41,10 +41,11 @@ check_evaluate_agent(evaluate_agent)
 # Now judge a freshly trained agent with your function. The best possible mean is -13.
 
 # %%
+# NBVAL_CHECK_OUTPUT
 env = make_env("CliffWalking-v1")
 config = Config(n_training_episodes=1_000)
 Qtable = train(env, config, progress=False).Qtable
 mean_reward, std_reward = evaluate_agent(env, config.max_steps, config.n_eval_episodes, Qtable,
                                          config.eval_seed)
 assert mean_reward == -13.0, mean_reward
-print(f"mean_reward={mean_reward:.1f} ± {std_reward:.1f}")  # NBVAL_CHECK_OUTPUT
+print(f"mean_reward={mean_reward:.1f} ± {std_reward:.1f}")

@@ -69,6 +69,7 @@ print("start:", to_state(3, 0), " goal:", to_state(3, 11), " state 25 is at", to
 # environment's own model of itself, `env.unwrapped.P` (read into arrays by `transition_table`).
 
 # %%
+# NBVAL_CHECK_OUTPUT
 model = transition_table(env)
 standing, frontier = {36}, [36]
 while frontier:
@@ -79,7 +80,7 @@ while frontier:
             if nxt not in standing:
                 standing.add(nxt)
                 frontier.append(nxt)
-print(len(standing), "cells the agent can stand on")  # NBVAL_CHECK_OUTPUT
+print(len(standing), "cells the agent can stand on")
 
 # %% [markdown]
 # ## Actions
@@ -123,13 +124,14 @@ print("into the cliff ->", env.step(1))
 # reward of an episode is **-13**. That is the number our agent should reach in chapter 5.
 
 # %%
+# NBVAL_CHECK_OUTPUT
 env.reset(seed=0)
 route = [0] + [1] * 11 + [2]
 total, terminated = 0, False
 for action in route:
     state, reward, terminated, truncated, info = env.step(action)
     total += reward
-print(f"{len(route)} steps, total reward {total}, terminated={terminated}")  # NBVAL_CHECK_OUTPUT
+print(f"{len(route)} steps, total reward {total}, terminated={terminated}")
 
 # %% [markdown]
 # ## No time limit: why we need `max_steps`

@@ -39,11 +39,12 @@ from qlearn_helpers.plots import plot_q_table
 # Before any experience the agent knows nothing, and every entry starts at zero.
 
 # %%
+# NBVAL_CHECK_OUTPUT
 env = make_env("CliffWalking-v1")
 state_space = env.observation_space.n
 action_space = env.action_space.n
 Qtable = initialize_q_table(state_space, action_space)
-print(Qtable.shape)  # NBVAL_CHECK_OUTPUT
+print(Qtable.shape)
 
 # %% [markdown]
 # ## Reading a row

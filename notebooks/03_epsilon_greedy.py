@@ -63,9 +63,10 @@ for epsilon in (0.0, 0.5, 1.0):
 # with $\varepsilon_{\max} = 1$, $\varepsilon_{\min} = 0.05$ and decay rate $\lambda = 0.0005$.
 
 # %%
+# NBVAL_CHECK_OUTPUT
 config = Config()
 print([round(decay_epsilon(e, config.min_epsilon, config.max_epsilon, config.decay_rate), 3)
-       for e in (0, 1_000, 2_000, 10_000, 100_000)])  # NBVAL_CHECK_OUTPUT
+       for e in (0, 1_000, 2_000, 10_000, 100_000)])
 
 # %% [markdown]
 # After the 2,000 episodes our `make run` uses, epsilon is still about 0.4: the agent still

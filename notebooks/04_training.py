@@ -65,21 +65,23 @@ print(inspect.getsource(move_towards))
 # - new $Q(36, \text{up}) = -2 + 0.7 \times 0.525 = -1.6325$
 
 # %%
+# NBVAL_CHECK_OUTPUT
 Qtable = initialize_q_table(48, 4)
 Qtable[36, 0] = -2.0
 Qtable[24] = [-1.0, -2.0, -0.5, -3.0]
 td_error = q_learning_update(Qtable, state=36, action=0, reward=-1, new_state=24, terminated=False,
                              learning_rate=0.7, discount_factor=0.95)
-print(f"TD error {td_error:.4f}, new Q(36, up) = {Qtable[36, 0]:.4f}")  # NBVAL_CHECK_OUTPUT
+print(f"TD error {td_error:.4f}, new Q(36, up) = {Qtable[36, 0]:.4f}")
 
 # %% [markdown]
 # The same move into the goal, with `terminated=True`, ignores whatever is stored for the
 # next state: the target is the reward alone.
 
 # %%
+# NBVAL_CHECK_OUTPUT
 Qtable[47] = 5.0  # nonsense values in the goal's row must not leak into the target
 td_error = q_learning_update(Qtable, 35, 2, -1, 47, True, 0.7, 0.95)
-print(f"target -1, TD error {td_error:.4f}")  # NBVAL_CHECK_OUTPUT
+print(f"target -1, TD error {td_error:.4f}")
 
 # %% [markdown]
 # ## The training loop
@@ -115,8 +117,9 @@ print("epsilon at the end:", round(result.epsilons[-1], 3))
 # table.
 
 # %%
+# NBVAL_CHECK_OUTPUT
 again = train(env, config, progress=False)
-print("same seed, same table:", np.array_equal(result.Qtable, again.Qtable))  # NBVAL_CHECK_OUTPUT
+print("same seed, same table:", np.array_equal(result.Qtable, again.Qtable))
 
 # %% [markdown]
 # ## Recap

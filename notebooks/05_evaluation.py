@@ -44,9 +44,10 @@ result = train(env, config)
 # deviation of their total rewards. The world is deterministic, so every episode is the same.
 
 # %%
+# NBVAL_CHECK_OUTPUT
 mean_reward, std_reward = evaluate_agent(env, config.max_steps, config.n_eval_episodes,
                                          result.Qtable, config.eval_seed)
-print(f"mean_reward={mean_reward:.2f} ± {std_reward:.2f}")  # NBVAL_CHECK_OUTPUT
+print(f"mean_reward={mean_reward:.2f} ± {std_reward:.2f}")
 
 # %% [markdown]
 # -13 is the best any policy can do: 13 steps at -1 each.
@@ -85,7 +86,7 @@ render_env = make_env("CliffWalking-v1", render_mode="rgb_array")
 frames = record_frames(render_env, result.Qtable, config.max_steps, seed=config.seed)
 Path("runs").mkdir(exist_ok=True)
 gif_path = save_gif(frames, "runs/greedy_path.gif", fps=4)
-print(len(frames), "frames")  # NBVAL_CHECK_OUTPUT
+print(len(frames), "frames")
 display(Image(filename=str(gif_path)))
 
 # %% [markdown]

@@ -146,10 +146,13 @@ plt.show()
 # Then we watch Q-learning's table approach $Q^*$ along the optimal path as it trains.
 
 # %%
+# NBVAL_CHECK_OUTPUT
 env = make_env()
 config = Config()  # the article's values, gamma 0.95
 Q_star, V_star = value_iteration(env, config.discount_factor)
-print(f"V*(start) = {V_star[36]:.4f}, the discounted value of 13 steps at -1")  # NBVAL_CHECK_OUTPUT
+print(f"V*(start) = {V_star[36]:.4f}, the discounted value of 13 steps at -1")
+
+# %%
 path = greedy_path(Q_star, model)
 pairs = [(s, int(np.argmax(Q_star[s]))) for s in path[:-1]]
 

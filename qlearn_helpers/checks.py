@@ -36,8 +36,7 @@ def _call(fn, *args):
     except ExerciseError:
         raise
     except Exception as err:  # the learner's bug, shown in one line
-        raise ExerciseError(f"{name}{args[:2] if len(args) > 1 else args} raised "
-                            f"{type(err).__name__}: {err}") from None
+        raise ExerciseError(f"calling {name} raised {type(err).__name__}: {err}") from None
 
 
 def check_initialize_q_table(fn):

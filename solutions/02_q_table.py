@@ -40,5 +40,6 @@ check_initialize_q_table(initialize_q_table)
 # Once the check passes, your table fits CliffWalking:
 
 # %%
+# NBVAL_CHECK_OUTPUT
 Qtable = initialize_q_table(48, 4)
-print(Qtable.shape, Qtable.sum())  # NBVAL_CHECK_OUTPUT
+print(Qtable.shape, Qtable.sum())

@@ -65,4 +65,5 @@ check_decay_epsilon(decay_epsilon)
 # With both passing: the article's schedule at a few episodes.
 
 # %%
-print([round(decay_epsilon(e, 0.05, 1.0, 0.0005), 3) for e in (0, 1000, 5000)])  # NBVAL_CHECK_OUTPUT
+# NBVAL_CHECK_OUTPUT
+print([round(decay_epsilon(e, 0.05, 1.0, 0.0005), 3) for e in (0, 1000, 5000)])

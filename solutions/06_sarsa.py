@@ -50,9 +50,10 @@ check_sarsa_update(sarsa_update)
 # fixed at 0.1 (the package's `train` uses the same rule as yours):
 
 # %%
+# NBVAL_CHECK_OUTPUT
 env = make_env()
 config = Config(n_training_episodes=500, learning_rate=0.5, discount_factor=1.0,
                 min_epsilon=0.1, max_epsilon=0.1, decay_rate=0.0, max_steps=10_000)
 for algorithm in ("q_learning", "sarsa"):
     table = train(env, config, progress=False, algorithm=algorithm).Qtable
-    print(algorithm, "greedy reward:", evaluate_agent(env, 100, 1, table, None)[0])  # NBVAL_CHECK_OUTPUT
+    print(algorithm, "greedy reward:", evaluate_agent(env, 100, 1, table, None)[0])

@@ -185,3 +185,13 @@ def test_sarsa_checker_passes_the_package_and_names_q_learning_and_terminal_mist
 
     fails(check_sarsa_update, like_q_learning, match="Q-learning's target")
     fails(check_sarsa_update, bootstraps, match="terminal")
+
+
+def test_a_crash_in_the_learners_code_is_one_readable_line():
+    def crashes(q, s, a, r, s2, done, lr, gamma):
+        return q[s2, 99]
+
+    with pytest.raises(ExerciseError) as err:
+        check_q_learning_update(crashes)
+    assert str(err.value).startswith("calling crashes raised IndexError")
+    assert "\n" not in str(err.value)

@@ -109,3 +109,32 @@ def test_the_repository_is_named_the_same_everywhere():
                        (ROOT / "README.md").read_text())
     assert len(named) > 10  # the Colab badges and the pip line
     assert set(named) == {build.REPO}
+
+
+def checked_cells(nb):
+    """Code cells nbval will compare (its own marker parser: the marker must be a whole line)."""
+    from nbval.plugin import find_comment_markers
+
+    return [c for c in nb.cells if c.cell_type == "code"
+            and ("check", True) in find_comment_markers(c.source)]
+
+
+def test_the_outputs_that_matter_are_really_checked_by_nbval():
+    for rel in [r for r in IPYNBS if r.parts[0] != "exercises"]:
+        nb = nbformat.read(ROOT / rel, as_version=4)
+        inline = [c for c in nb.cells if "NBVAL_CHECK_OUTPUT" in c.source and c not in checked_cells(nb)]
+        assert not inline, f"{rel}: a marker nbval cannot see (it must stand on its own line)"
+    evaluation = checked_cells(nbformat.read(ROOT / "solutions/05_evaluation.ipynb", as_version=4))
+    assert any("mean_reward=-13.0 ± 0.0" in str(c.outputs) for c in evaluation)
+
+
+def test_nbval_fails_when_a_checked_output_changes(tmp_path):
+    import subprocess
+
+    text = (ROOT / "solutions/05_evaluation.ipynb").read_text()
+    assert "mean_reward=-13.0 ± 0.0" in text
+    (tmp_path / "changed.ipynb").write_text(text.replace("mean_reward=-13.0 ± 0.0", "mean_reward=-12.0 ± 0.0"))
+    proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--nbval-lax",
+                           "--nbval-current-env", "changed.ipynb"], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=300)
+    assert proc.returncode == 1 and "mean_reward=-13.0" in proc.stdout, proc.stdout[-2000:]

@@ -133,7 +133,8 @@ def test_nbval_fails_when_a_checked_output_changes(tmp_path):
 
     text = (ROOT / "solutions/05_evaluation.ipynb").read_text()
     assert "mean_reward=-13.0 ± 0.0" in text
-    (tmp_path / "changed.ipynb").write_text(text.replace("mean_reward=-13.0 ± 0.0", "mean_reward=-12.0 ± 0.0"))
+    changed = text.replace("mean_reward=-13.0 ± 0.0", "mean_reward=-12.0 ± 0.0")
+    (tmp_path / "changed.ipynb").write_text(changed)
     proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--nbval-lax",
                            "--nbval-current-env", "changed.ipynb"], cwd=tmp_path, capture_output=True,
                           text=True, timeout=300)

@@ -143,7 +143,8 @@ ax.set(xticks=range(len(epsilons)), xticklabels=epsilons, yticks=range(len(alpha
        yticklabels=alphas, xlabel="epsilon (fixed)", ylabel="alpha",
        title="mean reward, last 100 of 300 episodes")
 for (i, j), value in np.ndenumerate(table):
-    ax.text(j, i, f"{value:.0f}", ha="center", va="center", color="white")
+    ax.text(j, i, f"{value:.0f}", ha="center", va="center",
+            color="black" if value > table.mean() else "white")
 fig.colorbar(image, ax=ax)
 plt.show()
 

@@ -27,11 +27,15 @@ def test_policy_along_the_cliff_edge_falls_every_time(cliff):
 
 
 def test_stochastic_env_gives_a_spread_and_seeds_make_it_repeatable():
+    from qlearn_helpers.oracle import value_iteration
+
     env = make_env("FrozenLake-v1")
-    q = np.random.default_rng(0).random((16, 4))
+    q, _ = value_iteration(env, 0.99)
     seeds = list(range(50))
     first = evaluate_agent(env, 100, 50, q, seeds)
+    assert 0 < first[0] < 1 and first[1] > 0  # some episodes reach the goal, some fall in
     assert first == evaluate_agent(env, 100, 50, q, seeds)
+    assert first != evaluate_agent(env, 100, 50, q, list(range(50, 100)))
 
 
 def test_short_seed_list_is_refused(cliff):

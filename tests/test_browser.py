@@ -139,16 +139,29 @@ def open_and_run_all(page, lab, rel):
     if select_kernel.count():
         select_kernel.locator(".jp-mod-accept").click()
     page.wait_for_selector(".jp-StatusBar-TextItem:has-text('Idle')", timeout=90_000)
+    # A short notebook can finish between two polls, so watch every DOM change for a busy
+    # prompt ("[*]:") from before the run starts; done = one was seen and none is left.
+    page.evaluate("""() => {
+        window.sawBusy = false;
+        const busy = () => [...document.querySelectorAll('.jp-InputPrompt')]
+            .some(e => e.textContent.includes('*'));
+        new MutationObserver(() => { if (busy()) window.sawBusy = true; })
+            .observe(document.body, {subtree: true, childList: true, characterData: true});
+        window.stillBusy = busy;
+    }""")
     menu(page, "Run", "Restart Kernel and Run All Cells…")
     page.locator(".jp-Dialog .jp-mod-accept").click()
-    prompts = "[...document.querySelectorAll('.jp-NotebookPanel:not(.lm-mod-hidden) .jp-InputPrompt')]"
-    page.wait_for_function(f"() => {prompts}.some(e => e.textContent.includes('*'))", timeout=60_000)
-    page.wait_for_function(f"() => !{prompts}.some(e => e.textContent.includes('*'))",
-                           timeout=400_000)
+    page.wait_for_function("() => window.sawBusy && !window.stillBusy()", timeout=400_000)
+    saved = lab["root"] / rel
+    before = saved.stat().st_mtime_ns
     page.keyboard.press("Control+s")
+    deadline = time.time() + 60
+    while saved.stat().st_mtime_ns == before:  # Lab has written the file with its outputs
+        assert time.time() < deadline, "saving the notebook timed out"
+        time.sleep(0.2)
     page.wait_for_function("() => !document.querySelector('.lm-TabBar-tab.lm-mod-current.jp-mod-dirty')",
                            timeout=30_000)
-    return nbformat.read(lab["root"] / rel, as_version=4)
+    return nbformat.read(saved, as_version=4)
 
 
 def outputs(nb):
@@ -176,8 +189,9 @@ def test_notebook_runs_in_jupyterlab(page, lab, rel):
     n_plots = sum("image/png" in o.get("data", {}) for o in outputs(nb))
     images = panel.locator(".jp-RenderedImage img")
     assert images.count() >= n_plots, "every plot shows as an image (plus those inside widgets)"
-    assert all(images.nth(i).evaluate("img => img.complete && img.naturalWidth > 0")
-               for i in range(images.count()))
+    page.wait_for_function("""() => [...document.querySelectorAll(
+        '.jp-NotebookPanel:not(.lm-mod-hidden) .jp-RenderedImage img')]
+        .every(img => img.complete && img.naturalWidth > 0)""", timeout=30_000)
 
     n_widgets = sum("application/vnd.jupyter.widget-view+json" in o.get("data", {})
                     for o in outputs(nb))

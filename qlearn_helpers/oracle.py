@@ -41,11 +41,8 @@ def greedy_return(env, Qtable, max_steps):
     """
     max_steps = check_range("max_steps", max_steps, 1, np.inf, integer=True)
     t = transition_table(env)
-    states = np.arange(t.n_states)
-    actions = np.asarray(Qtable).argmax(axis=1)
-    prob, reward = t.prob[states, actions], t.reward[states, actions]
-    next_state, ends = t.next_state[states, actions], t.terminated[states, actions]
+    states, actions = np.arange(t.n_states), np.asarray(Qtable).argmax(axis=1)
     V = np.zeros(t.n_states)  # expected reward still to come with k steps left
     for _ in range(max_steps):
-        V = (prob * (reward + np.where(ends, 0.0, V[next_state]))).sum(axis=1)
+        V = bellman_q(t, V, 1.0)[states, actions]
     return float(t.start @ V)

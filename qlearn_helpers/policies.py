@@ -37,14 +37,6 @@ def epsilon_greedy(Qtable, state, epsilon, rng):
     return greedy_action(Qtable, state)
 
 
-def action_probabilities(Qtable, state, epsilon):
-    """The probability of each action under epsilon-greedy (what Expected SARSA averages over)."""
-    n_actions = Qtable.shape[1]
-    probs = np.full(n_actions, epsilon / n_actions)
-    probs[greedy_action(Qtable, state)] += 1.0 - epsilon
-    return probs
-
-
 def decay_epsilon(episode, min_epsilon, max_epsilon, decay_rate):
     """Epsilon for this episode: from max_epsilon at 0 towards min_epsilon, exponentially."""
     return min_epsilon + (max_epsilon - min_epsilon) * math.exp(-decay_rate * episode)

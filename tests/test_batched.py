@@ -4,7 +4,6 @@ import pytest
 from qlearn_helpers import Config, QLearnError, evaluate_agent, make_env, train
 from qlearn_helpers.batched import FEW_RUNS, evaluate_many, td_targets, train_many
 from qlearn_helpers.oracle import value_iteration
-from qlearn_helpers.policies import action_probabilities
 from qlearn_helpers.updates import (
     ALGORITHMS,
     expected_sarsa_update,
@@ -39,7 +38,8 @@ def test_vector_targets_equal_the_scalar_update_rules(algorithm):
 def test_expected_target_uses_the_epsilon_greedy_probabilities():
     rows = np.array([[1.0, 5.0, 2.0, 0.0]])
     target = td_targets("expected_sarsa", rows, np.array([0.0]), np.array([False]), 1.0, 0.2, None)
-    assert target[0] == pytest.approx(action_probabilities(rows, 0, 0.2) @ rows[0])
+    # 0.2 / 4 on every action plus 0.8 on the greedy one (5.0): 0.05 * 8 + 0.8 * 5
+    assert target[0] == pytest.approx(0.05 * 8 + 0.8 * 5)
 
 
 @pytest.mark.parametrize("n_runs", [3, FEW_RUNS + 1])

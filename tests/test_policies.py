@@ -11,7 +11,6 @@ from qlearn_helpers import (
     greedy_action,
     initialize_q_table,
 )
-from qlearn_helpers.policies import action_probabilities
 
 
 def test_q_table_is_zeros_states_by_actions():
@@ -69,8 +68,3 @@ def test_decay_epsilon_falls_monotonically_towards_the_minimum():
     assert all(a > b for a, b in zip(values, values[1:]))
     assert 0.05 < values[-1] < 0.051
     assert decay_epsilon(100_000, 0.05, 1.0, 0.0005) >= 0.05
-
-
-def test_action_probabilities_sum_to_one_with_the_greedy_share_on_top():
-    probs = action_probabilities(np.array([[1.0, 5.0, 2.0, 0.0]]), 0, 0.2)
-    assert probs == pytest.approx([0.05, 0.85, 0.05, 0.05])

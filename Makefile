@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 ARGS ?=
 
-.PHONY: run test quick lint lab bench notebooks screenshots nbgrader site clean
+.PHONY: run test unit quick lint lab bench notebooks screenshots nbgrader site clean
 
 $(STAMP): requirements.txt requirements-dev.txt pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -20,7 +20,10 @@ PYTEST := $(PY) -m pytest -n 2 --dist loadfile  # two workers; a file (a noteboo
 test: $(STAMP)  ## every test: unit, CLI faults, nbval, nbgrader, Binder, JupyterLab and the site in Chromium
 	$(PYTEST)
 
-quick: $(STAMP)  ## the everyday loop (a few minutes): unit tests and nbval, no browser or slow tools
+unit: $(STAMP)  ## the inner loop (under a minute): the package's unit tests, no notebooks, tools or browser
+	$(PY) -m pytest -n 2 tests -m "not browser and not slow and not notebooks"
+
+quick: $(STAMP)  ## a few minutes: unit tests and every lesson under nbval, no browser or slow tools
 	$(PYTEST) -m "not browser and not slow"
 
 lint: $(STAMP)  ## ruff over the package, tests, tools and the notebooks' .py twins
@@ -39,7 +42,7 @@ notebooks: $(STAMP)  ## rebuild .ipynb twins with outputs, exercises and the REA
 screenshots: $(STAMP)  ## run the browser tests and keep their screenshots for the README
 	$(PY) -m pytest tests/test_browser.py
 	mkdir -p docs/screenshots
-	cp test-artifacts/screenshots/notebooks__05_evaluation.png test-artifacts/screenshots/notebooks__06_sarsa_vs_q_learning.png test-artifacts/screenshots/explorer_after_slider.png test-artifacts/screenshots/solutions__04_training.png docs/screenshots/
+	cp test-artifacts/screenshots/notebooks__06_evaluation.png test-artifacts/screenshots/notebooks__07_sarsa_vs_q_learning.png test-artifacts/screenshots/explorer_after_slider.png test-artifacts/screenshots/solutions__05_training.png docs/screenshots/
 
 nbgrader: $(STAMP)  ## an nbgrader course directory from solutions/ (build/nbgrader; docs/instructors.md)
 	$(PY) tools/nbgrader_course.py --out $(or $(COURSE),build/nbgrader)

@@ -14,10 +14,11 @@ import gymnasium as gym
 import numpy as np
 from gymnasium.wrappers import RecordEpisodeStatistics
 
-from qlearn_helpers import Config, batched, make_env, train
-from qlearn_helpers.batched import FEW_RUNS, train_many
-from qlearn_helpers.experiments import BOOK_CLIFF, compare_algorithms, left_share, maximization_bias
-from qlearn_helpers.oracle import value_iteration
+from qlearn_helpers import Config, make_env, train
+from qlearn_helpers.course import many_runs as batched
+from qlearn_helpers.course.experiments import BOOK_CLIFF, compare_algorithms, left_share, maximization_bias
+from qlearn_helpers.course.many_runs import FEW_RUNS, train_many
+from qlearn_helpers.course.oracle import value_iteration
 
 
 def best_of(repeats, fn):

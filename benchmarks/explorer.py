@@ -18,9 +18,9 @@ import numpy as np
 from PIL import Image
 
 from qlearn_helpers.algorithms import ALGORITHMS
-from qlearn_helpers.batched import train_many
-from qlearn_helpers.experiments import evaluate_runs
-from qlearn_helpers.explorer import Picture, Settings, draw, retrain
+from qlearn_helpers.course.experiments import evaluate_runs
+from qlearn_helpers.course.explorer import Picture, Settings, draw, retrain
+from qlearn_helpers.course.many_runs import train_many
 from qlearn_helpers.worlds import WORLDS
 
 TARGET_MS = 150

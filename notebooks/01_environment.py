@@ -109,9 +109,9 @@ ACTIONS
 #
 # - [**terminated**](glossary.ipynb#terminated) — the episode ended *inside the world's rules*:
 #   the agent reached the goal. There is no future after it, which matters for the update rule
-#   in chapter 4.
+#   in chapter 5.
 # - [**truncated**](glossary.ipynb#truncated) — the episode was cut short from *outside*, by a
-#   time limit. The world itself would have gone on, and chapter 4 learns from it that way.
+#   time limit. The world itself would have gone on, and chapter 5 learns from it that way.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -137,7 +137,7 @@ print("into the cliff ->", env.step(1))
 # The fastest safe route goes up, eleven times right, then down into the goal. The goal gives
 # no prize: the step into it costs -1 like any other. So the route's 13 steps add up to
 # **-13**, the best [*return*](glossary.ipynb#return) (total reward) an episode can have. That
-# is the number our agent should reach in chapter 5.
+# is the number our agent should reach in chapter 6.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -157,7 +157,7 @@ print(f"{len(route)} steps, total reward {total}")
 # `max_episode_steps`). An agent that wanders, or a policy that walks into a wall forever,
 # would never finish an episode. That is why training and evaluation cap every episode at
 # `max_steps` (99 in the article). In training the cap is a time limit wrapped around the
-# world, so the step it cuts reports `truncated=True` (chapter 4 shows it).
+# world, so the step it cuts reports `truncated=True` (chapter 5 shows it).
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -211,12 +211,12 @@ print(text_env.render())
 # Pick an answer: the quiz says at once whether it is right, and why.
 
 # %%
-from qlearn_helpers.quiz import quiz
+from qlearn_helpers.grading.quiz import quiz
 
 quiz("01_environment")
 
 # %% [markdown]
-# <!-- answer key of quiz 01_environment: written from qlearn_helpers/quizzes.py by the build -->
+# <!-- answer key of quiz 01_environment: written from qlearn_helpers/grading/quizzes/01_environment.toml by the build -->
 # <details><summary><b>Reading without running the notebook?</b> Open this for the questions; each answer is folded under its question.</summary>
 #
 # **1. The agent stands on state 25. Where is it on the 4 x 12 grid?**

@@ -29,8 +29,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from qlearn_helpers import Config, initialize_q_table, make_env, train
-from qlearn_helpers.oracle import value_iteration
-from qlearn_helpers.plots import plot_q_table
+from qlearn_helpers.course.oracle import value_iteration
+from qlearn_helpers.course.plots import plot_q_table
 
 # %% [markdown]
 # ## One number per state and action
@@ -67,7 +67,7 @@ print("row of the start state:", Qtable[36], "-> greedy action", int(np.argmax(Q
 
 # %% [markdown]
 # To see what a learned table looks like, let's train for 300 episodes with the helper that
-# chapter 4 builds (don't worry about how yet) and read the same row.
+# chapter 5 builds (don't worry about how yet) and read the same row.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -85,7 +85,7 @@ print("training episodes with a fall into the cliff:", int((result.episode_retur
 #
 # How close is -9.24 to the truth? The exact value of *up* is the 13-step path with each later
 # reward discounted by 0.95: $-(1 + 0.95 + \dots + 0.95^{12}) \approx -9.73$. Value iteration
-# (chapter 4) computes it from the world's model:
+# (chapter 5) computes it from the world's model:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -95,7 +95,7 @@ print(f"exact Q*(36, up) = {Q_star[36, 0]:.2f}, learned after 300 episodes: {lea
 # %% [markdown]
 # The learned value is *above* the exact one. It is not converged yet: values start at 0, above
 # every true value here, and come down towards $Q^*$ as the agent learns. With more episodes
-# it gets there (Try this 3 below; chapter 6 watches it happen).
+# it gets there (Try this 3 below; chapter 7 watches it happen).
 #
 # ## The table on the grid
 #
@@ -139,12 +139,12 @@ plt.show()
 # ## Check yourself
 
 # %%
-from qlearn_helpers.quiz import quiz
+from qlearn_helpers.grading.quiz import quiz
 
 quiz("02_q_table")
 
 # %% [markdown]
-# <!-- answer key of quiz 02_q_table: written from qlearn_helpers/quizzes.py by the build -->
+# <!-- answer key of quiz 02_q_table: written from qlearn_helpers/grading/quizzes/02_q_table.toml by the build -->
 # <details><summary><b>Reading without running the notebook?</b> Open this for the questions; each answer is folded under its question.</summary>
 #
 # **1. What does Q(s, a) estimate?**

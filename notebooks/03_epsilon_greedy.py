@@ -40,7 +40,7 @@ from qlearn_helpers import (
     make_env,
     train,
 )
-from qlearn_helpers.oracle import greedy_return, value_iteration
+from qlearn_helpers.course.oracle import greedy_return, value_iteration
 from qlearn_helpers.worlds import WORLDS
 
 # %% [markdown]
@@ -232,7 +232,7 @@ print([round(decay_epsilon(e, config.min_epsilon, config.max_epsilon, config.dec
 # After the 2,000 episodes our `make run` uses (in Colab, the same command in a cell:
 # `!python -m qlearn_helpers train`), epsilon is still about 0.4: the agent still
 # explores a lot while it trains, even though its *greedy* policy already walks the best path
-# (chapter 5 shows it scoring -13 after those 2,000 episodes). Around episode 6,000 it is down
+# (chapter 6 shows it scoring -13 after those 2,000 episodes). Around episode 6,000 it is down
 # to about 0.1, close to its floor of 0.05. The curve with the article's values:
 
 # %%
@@ -294,12 +294,12 @@ _ = widgets.interact(
 # ## Check yourself
 
 # %%
-from qlearn_helpers.quiz import quiz
+from qlearn_helpers.grading.quiz import quiz
 
 quiz("03_epsilon_greedy")
 
 # %% [markdown]
-# <!-- answer key of quiz 03_epsilon_greedy: written from qlearn_helpers/quizzes.py by the build -->
+# <!-- answer key of quiz 03_epsilon_greedy: written from qlearn_helpers/grading/quizzes/03_epsilon_greedy.toml by the build -->
 # <details><summary><b>Reading without running the notebook?</b> Open this for the questions; each answer is folded under its question.</summary>
 #
 # **1. With epsilon = 0.2 and 4 actions, how often does epsilon-greedy take the greedy action?**
@@ -372,5 +372,5 @@ quiz("03_epsilon_greedy")
 # and write `epsilon_greedy` and `decay_epsilon`; the checkers tell you what to fix. Worked
 # versions are in `solutions/`, for afterwards.
 #
-# **Next:** [Chapter 4 — The update rule and the training loop](04_training.ipynb): how the
+# **Next:** [Chapter 5 — The update rule and the training loop](05_training.ipynb): how the
 # values in the table are learned.

@@ -27,37 +27,37 @@ if "google.colab" in sys.modules:
 # - <a id="bellman-optimality"></a>**Bellman optimality equation** — $Q^*(s, a) = \sum_{s'} p(s'
 #   \mid s, a)\,[r + \gamma \max_{a'} Q^*(s', a')]$: a move is worth what it pays now plus the
 #   best that can follow. The optimal values are the table that satisfies it everywhere.
-#   *([chapter 4](04_training.ipynb))*
+#   *([chapter 5](05_training.ipynb))*
 # - <a id="binning"></a>**Binning** — Cutting each dimension of a continuous observation into
 #   a few intervals (bins), so that every observation falls into one cell and a table has one
 #   row per cell. `make_env("CartPole-v1", bins=...)` does it. *([chapter
-#   11](11_cartpole_bins.ipynb))*
+#   11](12_cartpole_bins.ipynb))*
 # - <a id="bootstrapping"></a>**Bootstrapping** — Building a target from the table's own estimate
 #   of the next state, as in $r + \gamma \max_{a'} Q(s', a')$, instead of waiting for the
-#   episode's real rewards. *([chapter 4](04_training.ipynb))*
+#   episode's real rewards. *([chapter 5](05_training.ipynb))*
 # - <a id="confidence-interval"></a>**Confidence interval** — A range that a mean probably lies
 #   in, given the spread of the sample. The course builds 95 % intervals from independent
-#   samples: the means of a few runs (chapter 7, with Student's $t$), or the episodes of one
-#   table (chapters 10 and 11, hundreds of them, where the normal 1.96 fits).
-#   *([chapter 7](07_beyond_cliffwalking.ipynb))*
+#   samples: the means of a few runs (chapter 8, with Student's $t$), or the episodes of one
+#   table (chapters 11 and 12, hundreds of them, where the normal 1.96 fits).
+#   *([chapter 8](08_beyond_cliffwalking.ipynb))*
 # - <a id="convergence"></a>**Convergence** — A table converges when its values settle on fixed
 #   limits, so that more training no longer changes them. For Q-learning the limit is $Q^*$,
-#   under conditions chapter 6 states. *([chapter 6](06_sarsa_vs_q_learning.ipynb))*
+#   under conditions chapter 7 states. *([chapter 7](07_sarsa_vs_q_learning.ipynb))*
 # - <a id="stochastic"></a>**Deterministic and stochastic** — In a deterministic world the same
 #   move from the same state always has the same result; in a stochastic (slippery) one the result
-#   is drawn at random. *([chapter 7](07_beyond_cliffwalking.ipynb))*
+#   is drawn at random. *([chapter 8](08_beyond_cliffwalking.ipynb))*
 # - <a id="discount"></a>**Discount, $\gamma$** — How much a reward one step later is worth,
 #   between 0 and 1. With $\gamma = 0.95$ a reward 12 steps away counts $0.95^{12} \approx 0.54$
 #   of its size. *([chapter 2](02_q_table.ipynb))*
 # - <a id="double-dqn"></a>**Double DQN** — DQN whose target lets the online network pick the
 #   next action and the target network value it: Double Q-learning with networks (van Hasselt,
-#   Guez and Silver, 2016). *([chapter 9](09_double_q_learning.ipynb))*
+#   Guez and Silver, 2016). *([chapter 10](10_double_q_learning.ipynb))*
 # - <a id="double-q-learning"></a>**Double Q-learning** — Q-learning with two tables: one picks
 #   the best next action, the other values it. This removes the upward maximization bias,
-#   though it can err low instead. *([chapter 9](09_double_q_learning.ipynb))*
+#   though it can err low instead. *([chapter 10](10_double_q_learning.ipynb))*
 # - <a id="dqn"></a>**DQN (Deep Q-Network)** — Q-learning with a neural network in place of the
 #   table, trained on remembered transitions against a copy of itself that is refreshed every
-#   few thousand steps, the target network (Mnih et al., 2015). *([chapter 9](09_double_q_learning.ipynb))*
+#   few thousand steps, the target network (Mnih et al., 2015). *([chapter 10](10_double_q_learning.ipynb))*
 # - <a id="environment"></a>**Environment (world)** — What the agent acts in: it takes an action
 #   and returns the next state, a reward and whether the episode ended. Gymnasium gives every
 #   environment the same `reset` and `step`. *([chapter 1](01_environment.ipynb))*
@@ -72,42 +72,42 @@ if "google.colab" in sys.modules:
 #   $1 - \varepsilon + \varepsilon / n$. *([chapter 3](03_epsilon_greedy.ipynb))*
 # - <a id="expected-sarsa"></a>**Expected SARSA** — Like SARSA, but its target averages $Q(s',
 #   a')$ over the next actions, weighted by how likely epsilon-greedy is to take each. *([chapter
-#   6](06_sarsa_vs_q_learning.ipynb))*
+#   6](07_sarsa_vs_q_learning.ipynb))*
 # - <a id="exploration"></a>**Exploration and exploitation** — Exploring is trying an action to
 #   learn more about it; exploiting is taking the best action you know. A learner needs some of
 #   both. *([chapter 3](03_epsilon_greedy.ipynb))*
 # - <a id="function-approximation"></a>**Function approximation** — Computing $Q(s, a)$ with a
 #   function of a few parameters (a line, a neural network) instead of storing one number per
-#   state: similar states then share what is learned. *([chapter 11](11_cartpole_bins.ipynb))*
+#   state: similar states then share what is learned. *([chapter 12](12_cartpole_bins.ipynb))*
 # - <a id="glie"></a>**GLIE** — Greedy in the limit with infinite exploration: every action keeps
 #   being tried, while the policy becomes greedy over time (e.g. $\varepsilon = 1/t$). SARSA needs
-#   it to converge to the optimum. *([chapter 6](06_sarsa_vs_q_learning.ipynb))*
+#   it to converge to the optimum. *([chapter 7](07_sarsa_vs_q_learning.ipynb))*
 # - <a id="greedy"></a>**Greedy** — Taking the action with the largest value in the current state,
 #   $\arg\max_a Q(s, a)$. *([chapter 2](02_q_table.ipynb))*
 # - <a id="evaluation"></a>**Greedy evaluation** — Playing episodes with exploration switched off
 #   (always the greedy action) and averaging their total rewards: it measures the policy that was
-#   learned. *([chapter 5](05_evaluation.ipynb))*
+#   learned. *([chapter 6](06_evaluation.ipynb))*
 # - <a id="hyperparameter"></a>**Hyperparameter** — A setting chosen before training, not learned:
 #   episodes, step size, discount, epsilon schedule, step cap, seed. They live in `Config`.
-#   *([chapter 4](04_training.ipynb))*
+#   *([chapter 5](05_training.ipynb))*
 # - <a id="maximization-bias"></a>**Maximization bias** — Taking the maximum of noisy estimates
 #   overestimates on average, so Q-learning can prefer an action only because its estimate was
-#   lucky (Sutton & Barto §6.7). *([chapter 9](09_double_q_learning.ipynb))*
+#   lucky (Sutton & Barto §6.7). *([chapter 10](10_double_q_learning.ipynb))*
 # - <a id="model"></a>**Model (transition table)** — The world's own description of every move:
 #   for each state and action, the possible next states, their probabilities and rewards. Toy-text
 #   worlds publish it as `env.unwrapped.P`. *([chapter 1](01_environment.ipynb))*
 # - <a id="moving-average"></a>**Moving average** — The mean of each window of consecutive values.
 #   It smooths a noisy training curve; a larger window is smoother but slower to react. *([chapter
-#   5](05_evaluation.ipynb))*
+#   5](06_evaluation.ipynb))*
 # - <a id="off-policy"></a>**Off-policy** — Learning the values of one policy while following
 #   another. Q-learning learns the greedy policy's values while acting epsilon-greedily.
-#   *([chapter 6](06_sarsa_vs_q_learning.ipynb))*
+#   *([chapter 7](07_sarsa_vs_q_learning.ipynb))*
 # - <a id="on-policy"></a>**On-policy** — Learning the values of the policy you follow, exploring
 #   moves included. SARSA and Expected SARSA are on-policy. *([chapter
-#   6](06_sarsa_vs_q_learning.ipynb))*
+#   6](07_sarsa_vs_q_learning.ipynb))*
 # - <a id="optimal-values"></a>**Optimal values, $Q^*$ and $V^*$** — $Q^*(s, a)$ is the best
 #   expected discounted return after taking $a$ in $s$; $V^*(s) = \max_a Q^*(s, a)$. Value
-#   iteration computes them exactly. *([chapter 4](04_training.ipynb))*
+#   iteration computes them exactly. *([chapter 5](05_training.ipynb))*
 # - <a id="optimistic-initial-values"></a>**Optimistic initial values** — Starting the table above
 #   every true value. Each tried action then looks worse than the untried ones, so even a greedy
 #   learner explores (Sutton & Barto §2.6). *([chapter 3](03_epsilon_greedy.ipynb))*
@@ -115,7 +115,7 @@ if "google.colab" in sys.modules:
 #   greedy policy of a table takes each state's best action. *([chapter 2](02_q_table.ipynb))*
 # - <a id="q-learning"></a>**Q-learning** — Learning $Q$ from single steps with the target $r +
 #   \gamma \max_{a'} Q(s', a')$ (Watkins, 1989). It is off-policy. *([chapter
-#   4](04_training.ipynb))*
+#   4](05_training.ipynb))*
 # - <a id="q-table"></a>**Q-table** — A table with one row per state and one column per action,
 #   holding every Q-value. Possible when there are few states, as in the toy-text worlds.
 #   *([chapter 2](02_q_table.ipynb))*
@@ -130,30 +130,30 @@ if "google.colab" in sys.modules:
 #   1](01_environment.ipynb))*
 # - <a id="reward-threshold"></a>**Reward threshold** — The mean reward at which Gymnasium calls a
 #   world solved. It is a convention: on Taxi even the optimum averages below it. *([chapter
-#   7](07_beyond_cliffwalking.ipynb))*
+#   7](08_beyond_cliffwalking.ipynb))*
 # - <a id="sarsa"></a>**SARSA** — Learning $Q$ with the target $r + \gamma Q(s', a')$, where $a'$
 #   is the action really taken next. Named after the five things one update uses: s, a, r, s', a'.
-#   *([chapter 6](06_sarsa_vs_q_learning.ipynb))*
+#   *([chapter 7](07_sarsa_vs_q_learning.ipynb))*
 # - <a id="seed"></a>**Seed and run** — A seed fixes the random numbers, so the same seed gives
 #   the same training. A run is one training from its own seed; the course averages over many
-#   runs. *([chapter 4](04_training.ipynb))*
+#   runs. *([chapter 5](05_training.ipynb))*
 # - <a id="share-of-best"></a>**Share of the best possible** — The capstone's grade: $(G - F) /
 #   (B - F)$, with $G$ a policy's exact expected return, $B$ the best any policy can expect
 #   within the step cap and $F$ the return of running out the clock. *([chapter
-#   10](10_capstone.ipynb))*
+#   10](11_capstone.ipynb))*
 # - <a id="state"></a>**State** — Where the agent is: on the cliff, one number per grid cell, `row
 #   * 12 + col`. *([chapter 1](01_environment.ipynb))*
 # - <a id="step-size"></a>**Step size (learning rate), $\alpha$** — The fraction of the TD error
-#   that one update moves a value by, between 0 and 1. *([chapter 4](04_training.ipynb))*
+#   that one update moves a value by, between 0 and 1. *([chapter 5](05_training.ipynb))*
 # - <a id="sweep"></a>**Sweep** — Training with every combination of a few hyperparameter values
 #   to see which work. W&B Sweeps run one across many machines. *([chapter
-#   7](07_beyond_cliffwalking.ipynb))*
+#   7](08_beyond_cliffwalking.ipynb))*
 # - <a id="td-error"></a>**TD error, $\delta$** — Target minus the current estimate, $\delta =
 #   \text{target} - Q(s, a)$. The update moves $Q(s, a)$ by $\alpha\,\delta$. *([chapter
-#   4](04_training.ipynb))*
+#   4](05_training.ipynb))*
 # - <a id="td-target"></a>**TD target** — What one step says a move was worth: the reward plus the
 #   discounted value of the next state (nothing more after a terminal step). *([chapter
-#   4](04_training.ipynb))*
+#   4](05_training.ipynb))*
 # - <a id="terminated"></a>**Terminated** — The episode ended inside the world's rules, here at
 #   the goal. Nothing follows, so the target drops the future term. *([chapter
 #   1](01_environment.ipynb))*
@@ -165,4 +165,4 @@ if "google.colab" in sys.modules:
 #   1](01_environment.ipynb))*
 # - <a id="value-iteration"></a>**Value iteration** — Applying the Bellman optimality equation to
 #   a whole table again and again, using the known model, until nothing moves (by more than a
-#   tiny tolerance). It gives $Q^*$ (Sutton & Barto §4.4). *([chapter 4](04_training.ipynb))*
+#   tiny tolerance). It gives $Q^*$ (Sutton & Barto §4.4). *([chapter 5](05_training.ipynb))*

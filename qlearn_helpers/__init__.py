@@ -1,55 +1,52 @@
 """Helpers behind the qlearn-course notebooks: tabular Q-learning on Gymnasium's toy-text worlds.
 
-Layers, each importing only from those below it:
+The package is a core and three wings; each part imports only from the ones below it
+(docs/architecture.md draws it):
 
-    errors, quizzes (data), mistakes, watch     nothing of ours, or errors only
-    config, updates, binning, maxbias           Config; the update rules; two wrappers/worlds
-    env, policies, algorithms, worlds           make_env; tables and policies; the one table
-                                                of algorithms; the one table of worlds
-    training, batched, evaluation, oracle       train (one agent through env.step),
-                                                train_many (many runs over the transition
-                                                table), evaluate_agent, value_iteration
-    experiments, plots, checking, loop_checks,  chapter experiments; figures; the exercise
-    checks, quiz, tracking                      checkers; quizzes; W&B behind one switch
-    capstone, explorer, cli, sweeps             what a learner runs: the capstone's grade,
-                                                the explorer, `python -m qlearn_helpers`
+    grading/   what judges a learner's code: the exercises' checkers, the capstone's grade,
+               the quizzes. Exercises, nbgrader and the tests import it; nothing below does.
+    command/   `python -m qlearn_helpers train`: the flags, W&B behind one switch, the run
+               folder and everything the command promises about faults.
+    course/    what the lessons show beyond one agent: many runs at once (train_many), the
+               exact answers (value_iteration), the book's experiments, plots, the explorer.
+    core       this folder's own modules: config and errors; tabular (the Q-table, the
+               policies and the update rules the exercises ask for); algorithms (their one
+               table); training (train); evaluation (evaluate_agent); recording (frames, GIF);
+               worlds and transitions (make_env, the world's model); binning, maxbias.
 
-Names kept from the article on purpose, so its readers recognise them: `Qtable`
-(not PEP 8's q_table), `evaluate_agent(env, max_steps, n_eval_episodes, Qtable, seed)`
-with its arguments in the article's order and `seed` a list of per-episode reset
-seeds, `training_error` (the TD errors), `initialize_q_table`, `decay_epsilon`, and
-Config's field names (the article's `configs`). Everything newer takes its arguments
-as (env, Qtable, max_steps, ...), like record_frames and greedy_return.
+Names kept from the article on purpose, so its readers recognise them: `Qtable` (not PEP 8's
+q_table), `evaluate_agent(env, max_steps, n_eval_episodes, Qtable, seed)` with its arguments in
+the article's order and `seed` a list of per-episode reset seeds, `training_error` (the TD
+errors), `initialize_q_table`, `decay_epsilon`, and Config's field names (the article's
+`configs`).
 
-Words used one way throughout: a *transition table* (`Transitions`, variables
-`transitions`) is the world's model env.unwrapped.P as arrays; `train_many` and
-`ManyResult` are about *many runs* at once, which batched.py runs either *one by
-one* in plain Python (few runs) or *in lockstep* with numpy (many).
+`from qlearn_helpers import train` loads only the module that defines it: the table below says
+which, so `python -m qlearn_helpers` can make a Ctrl-C during its start-up one quiet line.
 """
 
-import sys
+from importlib import import_module
 
-from .errors import quiet_interrupts
+_HOME = {
+    "Config": "config", "QLearnError": "errors",
+    "initialize_q_table": "tabular", "greedy_action": "tabular", "epsilon_greedy": "tabular",
+    "decay_epsilon": "tabular", "q_learning_update": "tabular", "sarsa_update": "tabular",
+    "expected_sarsa_update": "tabular", "double_q_learning_update": "tabular",
+    "ALGORITHMS": "algorithms",
+    "train": "training", "TrainingResult": "training",
+    "evaluate_agent": "evaluation",
+    "record_frames": "recording", "save_gif": "recording",
+    "make_env": "worlds", "WORLDS": "worlds", "transition_table": "transitions",
+}
+"""Each public name of the core -> the module that defines it."""
 
-if sys.argv[:1] == ["-m"] or sys.argv[0].endswith("qlearn"):  # a command starting (python -m ...)
-    quiet_interrupts()  # a Ctrl-C during the imports below: one line, no traceback
+__all__ = list(_HOME)
 
-from . import maxbias  # noqa: E402, F401  (registers MaximizationBias-v0)
-from .algorithms import ALGORITHMS
-from .batched import ManyResult, evaluate_many, train_many
-from .config import Config
-from .env import make_env, transition_table
-from .errors import QLearnError
-from .evaluation import evaluate_agent, record_frames, save_gif, write_greedy_gif
-from .oracle import greedy_return, value_iteration
-from .policies import decay_epsilon, epsilon_greedy, greedy_action, greedy_path, initialize_q_table
-from .training import TrainingResult, train
-from .updates import double_q_learning_update, expected_sarsa_update, q_learning_update, sarsa_update
 
-__all__ = [
-    "ALGORITHMS", "Config", "QLearnError", "make_env", "transition_table", "evaluate_agent",
-    "record_frames", "save_gif", "write_greedy_gif", "decay_epsilon", "epsilon_greedy",
-    "greedy_action", "greedy_path", "initialize_q_table", "TrainingResult", "train", "ManyResult",
-    "train_many", "evaluate_many", "value_iteration", "greedy_return", "double_q_learning_update",
-    "expected_sarsa_update", "q_learning_update", "sarsa_update",
-]
+def __getattr__(name: str) -> object:
+    if name not in _HOME:
+        raise AttributeError(f"module 'qlearn_helpers' has no attribute {name!r}")
+    return getattr(import_module(f".{_HOME[name]}", __name__), name)
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_HOME))

@@ -1,7 +1,10 @@
-"""`python -m qlearn_helpers train ...`"""
+"""`python -m qlearn_helpers train ...` (and `sweep ...`): see command/cli.py."""
 
 import sys
 
-from .cli import main
+from .command.signals import quiet_interrupts
+
+quiet_interrupts()  # a Ctrl-C during the imports below: one line, no traceback
+from .command.cli import main  # noqa: E402
 
 sys.exit(main())

@@ -1,4 +1,4 @@
-"""Cutting a continuous observation into bins, so that a Q-table has one row per cell (chapter 11)."""
+"""Cutting a continuous observation into bins, so that a Q-table has one row per cell (chapter 12)."""
 
 from __future__ import annotations
 
@@ -9,13 +9,11 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from .config import MAX_CELLS
 from .errors import QLearnError, check_range
 
-MAX_CELLS = 10**7
-"""Most cells a binned world may have: a table of 10 million rows already takes hundreds of MB."""
-
 CARTPOLE_RANGES = ((-2.4, 2.4), (-2.0, 2.0), (-0.21, 0.21), (-2.0, 2.0))
-"""The ranges the course cuts CartPole's four observations into bins over (chapter 11 shows why).
+"""The ranges the course cuts CartPole's four observations into bins over (chapter 12 shows why).
 
 Cart position and pole angle: the limits at which an episode ends (2.4, and 12 degrees =
 0.21 rad); Gymnasium's own bounds are twice that. The two velocities have no bounds; ±2
@@ -49,6 +47,8 @@ class BinObservation(gym.ObservationWrapper):
     by default the observation space's own bounds, which must then be finite.
 
     Example:
+        >>> import gymnasium as gym
+        >>> from qlearn_helpers.binning import BinObservation
         >>> env = BinObservation(gym.make("MountainCar-v0"), bins=(6, 5))
         >>> env.observation_space
         Discrete(30)

@@ -19,7 +19,15 @@ MAX_EVAL_EPISODES = 1_000_000
 """Most evaluation episodes, and most evaluation seeds."""
 MAX_EVAL_STEPS = 10_000_000
 """Most steps an evaluation may take (n_eval_episodes x max_steps): a minute when every episode loops."""
+MAX_CELLS = 10_000_000
+"""Most cells a Q-table may have (states x actions; 80 MB of float64), binned worlds included."""
 MAX_SEED = 2**32 - 1
+"""Largest seed numpy and Gymnasium take everywhere."""
+
+
+def doc(text: str) -> dict[str, str]:
+    """A field's metadata holding its help text, so the code and --help say the same."""
+    return {"doc": text}
 
 
 def check_eval_budget(n_episodes: int, max_steps: int, what: str = "n_eval_episodes") -> None:
@@ -41,12 +49,13 @@ class Config:
     validated copy.
 
     Args:
-        each field below, by keyword; the docstring under each says what it does.
+        each field below, by keyword; its `doc` (also what `--help` shows) says what it does.
 
     Returns:
         A frozen, validated Config.
 
     Example:
+        >>> from qlearn_helpers import Config
         >>> config = Config(n_training_episodes=500, learning_rate=0.5)
         >>> config.replace(decay_rate=0.01).decay_rate, config.decay_rate
         (0.01, 0.0005)
@@ -56,30 +65,27 @@ class Config:
         qlearn_helpers.errors.QLearnError: learning_rate must be in (0, 1], got 2
     """
 
-    n_training_episodes: int = 100_000
-    """Episodes to train for. The greedy policy already scores -13 after a few hundred."""
-    learning_rate: float = 0.7
-    """Step size alpha of the update, in (0, 1]."""
-    n_eval_episodes: int = 100
-    """Greedy episodes that `evaluate_agent` averages over."""
-    env_id: str = "CliffWalking-v1"
-    """Gymnasium id of a toy-text environment (the article's v0 is now v1)."""
-    max_steps: int = 99
-    """Step cap per episode; CliffWalking has no time limit of its own."""
-    discount_factor: float = 0.95
-    """Discount gamma in [0, 1]: how much a reward one step later is worth."""
-    eval_seed: tuple[int, ...] = field(default_factory=tuple)
-    """Per-episode reset seeds for evaluation; empty means unseeded resets."""
-    max_epsilon: float = 1.0
-    """Exploration probability at episode 0."""
-    min_epsilon: float = 0.05
-    """Exploration probability that the decay approaches."""
-    decay_rate: float = 0.0005
-    """Exponential decay rate of epsilon per episode, >= 0 (0 keeps it fixed)."""
-    seed: int = 42
-    """Seeds the environment and the agent's random generator."""
-    initial_value: float = 0.0
-    """Value every Q-table cell starts at (the article: 0). Above the true values it is optimistic."""
+    n_training_episodes: int = field(default=100_000, metadata=doc(
+        "Episodes to train for. The greedy policy already scores -13 after a few hundred."))
+    learning_rate: float = field(default=0.7, metadata=doc("Step size alpha of the update, in (0, 1]."))
+    n_eval_episodes: int = field(default=100, metadata=doc(
+        "Greedy episodes that `evaluate_agent` averages over."))
+    env_id: str = field(default="CliffWalking-v1", metadata=doc(
+        "Gymnasium id of a toy-text environment (the article's v0 is now v1)."))
+    max_steps: int = field(default=99, metadata=doc(
+        "Step cap per episode; CliffWalking has no time limit of its own."))
+    discount_factor: float = field(default=0.95, metadata=doc(
+        "Discount gamma in [0, 1]: how much a reward one step later is worth."))
+    eval_seed: tuple[int, ...] = field(default_factory=tuple, metadata=doc(
+        "Per-episode reset seeds for evaluation; empty means unseeded resets."))
+    max_epsilon: float = field(default=1.0, metadata=doc("Exploration probability at episode 0."))
+    min_epsilon: float = field(default=0.05, metadata=doc(
+        "Exploration probability that the decay approaches."))
+    decay_rate: float = field(default=0.0005, metadata=doc(
+        "Exponential decay rate of epsilon per episode, >= 0 (0 keeps it fixed)."))
+    seed: int = field(default=42, metadata=doc("Seeds the environment and the agent's random generator."))
+    initial_value: float = field(default=0.0, metadata=doc(
+        "Value every Q-table cell starts at (the article: 0). Chapter 3 shows what the start decides."))
 
     def __post_init__(self):
         def put(name, value):
@@ -135,18 +141,5 @@ class Config:
         return {**dataclasses.asdict(self), "eval_seed": list(self.eval_seed)}
 
 
-def _field_docs():
-    """Read each field's docstring from this file, so --help and the code agree."""
-    import ast
-    import inspect
-
-    tree = ast.parse(inspect.getsource(Config))
-    body = tree.body[0].body
-    docs = {}
-    for node, after in zip(body, body[1:], strict=False):
-        if isinstance(node, ast.AnnAssign) and isinstance(after, ast.Expr):
-            docs[node.target.id] = after.value.value
-    return docs
-
-
-FIELD_DOCS = _field_docs()
+FIELD_DOCS = {f.name: f.metadata["doc"] for f in dataclasses.fields(Config)}
+"""Field name -> the help text it was declared with (the command line's --help shows it)."""

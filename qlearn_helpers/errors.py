@@ -1,12 +1,17 @@
-"""The package's one error type, the range check every module uses (like Gymnasium's error.py), and
-the one line a command prints when Ctrl-C comes before it has started."""
+"""The package's one error type and the checks every public function makes of its inputs.
+
+Like Gymnasium's error.py, this is the ground floor: it imports nothing of the package.
+Checks run once, where a public call begins (train, evaluate_agent, Config, make_env), never
+at every step: the functions of tabular.py trust what they are given.
+"""
 
 from __future__ import annotations
 
 import math
 import numbers
-import os
-import sys
+
+import numpy as np
+from gymnasium import spaces
 
 
 class QLearnError(ValueError):
@@ -39,26 +44,36 @@ def check_range(name: str, value: object, low: float, high: float, *, low_open: 
     return int(value) if integer else float(value)
 
 
-def quiet_interrupts() -> None:
-    """Make an uncaught Ctrl-C print one line instead of a traceback (for the commands' start-up).
+def check_env(env: object, name: str = "env") -> object:
+    """env itself if it has Discrete observations and actions (a Q-table fits it), else QLearnError."""
+    obs, act = getattr(env, "observation_space", None), getattr(env, "action_space", None)
+    if not (isinstance(obs, spaces.Discrete) and isinstance(act, spaces.Discrete)):
+        found = (f"one with {obs} observations and {act} actions" if obs is not None
+                 else type(env).__name__)
+        raise QLearnError(f"{name} must be an environment with Discrete observations and actions, "
+                          f"such as make_env('CliffWalking-v1'), got {found}")
+    return env
 
-    A Ctrl-C inside some imports comes out as another error caused by it (numpy turns it
-    into an ImportError): that too is one line, and exit status 130.
+
+def check_q_table(Qtable: object, env: object, name: str = "Qtable", stacked: bool = False) -> np.ndarray:
+    """Qtable itself, if it is a finite float array of env's shape (runs x that shape, if stacked).
+
+    An integer table would truncate every update, and a NaN or inf cell would poison every
+    value that bootstraps from it: both are refused.
     """
-    previous = sys.excepthook
-
-    def hook(kind, value, traceback):
-        error = value
-        while error is not None and not isinstance(error, KeyboardInterrupt):
-            error = error.__cause__ or error.__context__
-        if error is None:
-            previous(kind, value, traceback)
-            return
-        try:
-            print("interrupted while starting; nothing done", file=sys.stderr, flush=True)
-        except (OSError, ValueError):
-            pass
-        if not isinstance(value, KeyboardInterrupt):
-            os._exit(130)  # as for Ctrl-C itself, not 1 as for the error it turned into
-
-    sys.excepthook = hook
+    check_env(env)
+    expected = (int(env.observation_space.n), int(env.action_space.n))
+    if not isinstance(Qtable, np.ndarray):
+        raise QLearnError(f"{name} must be a numpy array (initialize_q_table makes one), "
+                          f"got {type(Qtable).__name__}")
+    if Qtable.ndim != 2 + stacked or Qtable.shape[-2:] != expected:
+        want = f"(runs, {expected[0]}, {expected[1]})" if stacked else f"{expected}"
+        world = env.spec.id if getattr(env, "spec", None) else env
+        raise QLearnError(f"{name} must have shape {want} (states, actions) for {world}, got {Qtable.shape}")
+    if not np.issubdtype(Qtable.dtype, np.floating):
+        raise QLearnError(f"{name} must hold floats (np.zeros makes them), got dtype {Qtable.dtype}: "
+                          "an integer table would round every update away")
+    if not np.isfinite(Qtable).all():
+        bad = tuple(int(i) for i in np.argwhere(~np.isfinite(Qtable))[0])
+        raise QLearnError(f"{name} must be finite, but {name}{list(bad)} is {Qtable[bad]}")
+    return Qtable

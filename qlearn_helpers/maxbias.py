@@ -29,13 +29,12 @@ class MaximizationBiasEnv(gym.Env):
     B, all of them end the episode with the same kind of reward.
 
     ## Actions offered
-    A offers only left and right: `available_actions` is [2, n_actions_b, n_actions_b],
-    and `train`, `train_many` (and their epsilon-greedy exploration) choose among a
-    state's first `available_actions[s]` actions, as the book's agent does. The
-    other actions of A do what right does, so a greedy policy read from a whole row
-    (whose unused cells keep their initial value) still behaves well. No transition
-    leads into A, so the update rules, which read the next state's whole row, never
-    see those cells.
+    A offers only left and right: `available_actions` is [2, n_actions_b, n_actions_b].
+    `train_many` (Figure 6.5's runs) explores and chooses among a state's first
+    `available_actions[s]` actions, as the book's agent does. The other actions of A do
+    what right does, so `train()`, which explores every action of the action space, and a
+    greedy policy read from a whole row still behave well. No transition leads into A, so
+    the update rules, which read the next state's whole row, never see those cells.
 
     ## Observation Space
     `Discrete(3)`: 0 is A, 1 is B, 2 the end (entered when the episode ends).

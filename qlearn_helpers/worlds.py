@@ -1,11 +1,187 @@
-"""The worlds the course trains on, with settings that work there: chapter 7 and the explorer read it."""
+"""The worlds: make_env (gym.make, with errors that say what to do) and the table of the course's worlds."""
 
 from __future__ import annotations
 
+import difflib
+import inspect
+import math
+import os
+import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
+import gymnasium as gym
+from gymnasium import spaces
+
+from . import maxbias  # noqa: F401  (registers MaximizationBias-v0)
+from .binning import bin_env
 from .config import Config
-from .env import find_env_id
+from .errors import QLearnError, check_range
+
+MAKE_OPTIONS = ("max_episode_steps", "disable_env_checker")
+"""Options gym.make itself takes besides the environment's own."""
+
+
+def toy_text_ids() -> list[str]:
+    """Registered ids of discrete worlds: Gymnasium's toy-text ones and the course's own."""
+    ids = []
+    for env_id, spec in gym.registry.items():
+        entry = str(spec.entry_point)
+        if ("toy_text" in entry and not env_id.startswith("Blackjack")) or entry.startswith("qlearn_helpers"):
+            ids.append(env_id)  # Blackjack observes a Tuple: no single table row per state
+    return sorted(ids)
+
+
+def find_env_id(prefix: str) -> str:
+    """The registered id of an environment family, e.g. 'Taxi' -> 'Taxi-v4' (newest version)."""
+    matches = [i for i in toy_text_ids() if i.split("-v")[0] == prefix]
+    if not matches:
+        raise QLearnError(f"no toy-text environment called {prefix!r}; known: {', '.join(toy_text_ids())}")
+    return max(matches, key=lambda i: int(i.rsplit("-v", 1)[1]))
+
+
+def _env_parameters(env_id):
+    """({option: (default, annotation)} of env_id's constructor, and whether it also takes **kwargs)."""
+    spec = gym.spec(env_id)
+    creator = spec.entry_point
+    if isinstance(creator, str):
+        creator = gym.envs.registration.load_env_creator(creator)
+    try:
+        parameters = list(inspect.signature(creator).parameters.values())
+    except (TypeError, ValueError):  # a constructor without a signature: nothing to check against
+        return {}, True
+    known = {p.name: (spec.kwargs.get(p.name, p.default), str(p.annotation)) for p in parameters
+             if p.name != "render_mode" and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)}
+    return known, any(p.kind == p.VAR_KEYWORD for p in parameters)
+
+
+def check_env_options(env_id: str, options: dict) -> dict:
+    """options itself if env_id's constructor takes each of them with a sensible value, else QLearnError.
+
+    A True/False option takes only True or False (a string such as 'no' would count as true),
+    numbers must be finite, and a number option named like a probability or a rate is in [0, 1].
+    """
+    known, any_more = _env_parameters(env_id)
+    for key, value in options.items():
+        if key not in known and key not in MAKE_OPTIONS and not any_more:
+            raise QLearnError(f"{env_id} has no option {key!r}; its options are "
+                              f"{', '.join([*known, *MAKE_OPTIONS])}")
+        default, annotation = known.get(key, (None, ""))
+        if isinstance(default, bool) or annotation in ("bool", str(bool)):
+            if not isinstance(value, bool):
+                raise QLearnError(f"env option {key} must be true or false, got {value!r}")
+        elif isinstance(value, float) and not math.isfinite(value):
+            raise QLearnError(f"env option {key} must be a finite number, got {value!r}")
+        elif isinstance(default, float) and ("prob" in key or "rate" in key):
+            check_range(f"env option {key} (a probability)", value, 0, 1)
+        elif isinstance(default, float):
+            check_range(f"env option {key}", value, -math.inf, math.inf)
+    return options
+
+
+def _check_pygame():
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        # Drawing into an off-screen surface needs no window or sound; without these SDL complains.
+        os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+        os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
+    try:
+        import pygame  # noqa: F401
+    except ImportError:
+        raise QLearnError(
+            "render_mode='rgb_array' needs pygame; install it with "
+            "pip install 'gymnasium[toy-text]'") from None
+
+
+def make_env(env_id: str = "CliffWalking-v1", render_mode: str | None = None, *,
+             bins: int | Sequence[int] | None = None, **kwargs: object) -> gym.Env:
+    """gym.make with errors that say what to do: wrong version, unknown id, non-discrete spaces.
+
+    Args:
+        env_id: a registered Gymnasium id with discrete observations and actions.
+            Ids of the form "module:Name" are refused unless already registered:
+            making an environment never imports code.
+        render_mode: None, "ansi", or "rgb_array" (frames for a GIF; needs pygame).
+        bins: for a world with continuous (Box) observations, such as CartPole-v1: cut each
+            observation into this many bins (one number, or one per dimension) with
+            binning.BinObservation, so that a Q-table has a row per cell (chapter 12).
+        **kwargs: options of the environment, e.g. is_slippery=False for FrozenLake.
+
+    Returns:
+        The environment, as gym.make returns it.
+
+    Example:
+        >>> from qlearn_helpers import make_env
+        >>> env = make_env("CliffWalking-v1")
+        >>> env.observation_space, env.action_space
+        (Discrete(48), Discrete(4))
+        >>> env.reset(seed=0)
+        (36, {'prob': 1})
+    """
+    if not isinstance(env_id, str) or not env_id:
+        raise QLearnError(f"env_id must be a Gymnasium id such as 'CliffWalking-v1', got {env_id!r}")
+    if ":" in env_id and env_id not in gym.registry:
+        raise QLearnError(f"env_id {env_id!r} names a module to import; only registered ids are "
+                          f"allowed, such as {', '.join(toy_text_ids())}")
+    if render_mode is not None and not isinstance(render_mode, str):
+        raise QLearnError(f"render_mode must be None, 'ansi' or 'rgb_array', got {render_mode!r}")
+    if env_id in gym.registry:
+        check_env_options(env_id, kwargs)
+    if render_mode in ("rgb_array", "human"):
+        _check_pygame()
+    try:
+        # Hold gym's warnings back: when make fails, our one-line error says it all.
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            env = gym.make(env_id, render_mode=render_mode, **kwargs)
+    except gym.error.DeprecatedEnv as err:
+        raise QLearnError(f"env_id {env_id!r} is deprecated: {err}") from None
+    except gym.error.Error as err:
+        known = toy_text_ids()
+        close = difflib.get_close_matches(str(env_id), known, n=1)
+        hint = f" Did you mean {close[0]!r}?" if close else ""
+        raise QLearnError(f"env_id {env_id!r} is not registered ({err}).{hint} "
+                          f"Toy-text ids: {', '.join(known)}") from None
+    modes = env.metadata.get("render_modes", [])
+    if render_mode is not None and render_mode not in modes:
+        env.close()
+        raise QLearnError(f"{env_id} cannot render render_mode={render_mode!r}; it offers {modes}")
+    for w in caught:
+        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    observed, acts = env.observation_space, env.action_space
+    found = f"{type(observed).__name__} observations and {type(acts).__name__} actions"
+    if not isinstance(acts, spaces.Discrete):
+        env.close()
+        raise QLearnError(
+            f"env_id {env_id!r} has {found} ({acts}): a Q-table has one column per action, and "
+            "continuous actions would need infinitely many: such worlds need function "
+            "approximation, e.g. a policy network.")
+    if bins is not None:
+        if not isinstance(observed, spaces.Box):
+            env.close()
+            raise QLearnError(f"bins is for worlds with continuous (Box) observations; {env_id} "
+                              f"observes {observed} already")
+        try:
+            env = bin_env(env, bins)
+        except QLearnError:
+            env.close()
+            raise
+    if isinstance(env.observation_space, spaces.Tuple):
+        sizes = [getattr(part, "n", None) for part in env.observation_space]
+        env.close()
+        raise QLearnError(
+            f"env_id {env_id!r} observes a tuple, {observed}: a Q-table needs one Discrete state "
+            f"number per row. Number the combinations yourself (here {' x '.join(map(str, sizes))}) "
+            "with a gymnasium.ObservationWrapper to use a table.")
+    if not isinstance(env.observation_space, spaces.Discrete):
+        env.close()
+        how = (f"Cut the observations into bins: make_env({env_id!r}, bins=6) (chapter 12), on "
+               f"the command line --env {env_id} --env-option bins=6, or "
+               "binning.BinObservation(env, bins, ranges) for ranges of your own. With more "
+               "than a few dimensions the table grows too large: that is where function "
+               "approximation, such as a Deep Q-Network (DQN), takes over.")
+        raise QLearnError(f"env_id {env_id!r} has {found}: a Q-table needs Discrete observations "
+                          f"and actions. {how}")
+    return env
 
 
 @dataclass(frozen=True)

@@ -26,7 +26,7 @@ if "google.colab" in sys.modules:
 # %%
 import numpy as np
 
-from qlearn_helpers.checks import check_initialize_q_table
+from qlearn_helpers.grading import check_initialize_q_table
 
 
 # %%

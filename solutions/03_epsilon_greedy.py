@@ -33,7 +33,7 @@ import math
 
 import numpy as np
 
-from qlearn_helpers.checks import check_decay_epsilon, check_epsilon_greedy
+from qlearn_helpers.grading import check_decay_epsilon, check_epsilon_greedy
 
 
 # %%

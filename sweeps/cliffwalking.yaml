@@ -1,5 +1,5 @@
 # A W&B Sweep over the step size and a fixed exploration rate on CliffWalking.
-# It ships inside the package: `python -m qlearn_helpers.sweeps` writes it out as
+# It ships inside the package: `python -m qlearn_helpers sweep` writes it out as
 # cliffwalking.yaml wherever qlearn-course is installed (Colab too); a clone also has it
 # as sweeps/cliffwalking.yaml. Needs a W&B account (the W&B server coordinates sweeps):
 #   wandb login

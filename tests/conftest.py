@@ -37,14 +37,41 @@ SLOW_FILES = {
     "test_nbgrader.py": "slow",  # the real nbgrader over every assignment
     "test_binder.py": "slow",  # a fresh venv installed from the package index
     "test_faults.py": "slow",  # real processes, signals and W&B timeouts
+    "test_notebooks.py": "notebooks",  # runs notebooks and exercises as shipped
+    "test_wandb_runs.py": "slow",  # real W&B runs read back with W&B's own reader
 }
-"""Test files that take minutes, by marker: `make quick` leaves them out, `make test` runs them all."""
-SLOW_TESTS = {"test_the_colab_install_keeps_colabs_pygame"}  # pip's resolver against the index
+"""Test files that take minutes, by marker: `make unit` leaves them all out, `make quick` the browser and
+slow ones, `make test` runs everything."""
+SLOW_TESTS = {
+    "test_the_colab_install_keeps_colabs_pygame",  # pip's resolver against the index
+    # Each of these takes a second or more; `make unit` leaves them to `make quick` and `make test`.
+    "test_each_catalogued_mistake_is_told_apart_from_the_others_on_many_case_sets",
+    "test_statistics_agree_with_train", "test_slippery_lake_statistics_agree_between_the_two_paths_and_train",
+    "test_smoke_run_writes_every_artifact", "test_ctrl_c_still_writes_the_run_folder",
+    "test_an_env_option_reaches_the_environment_and_the_run_folder",
+    "test_the_things_chapter_9_asks_to_try_do_what_it_says",
+    "test_updating_in_place_draws_what_a_full_draw_draws",
+    "test_learned_values_on_the_optimal_path_match_q_star", "test_frames_in_memory_are_capped",
+    "test_a_training_loop_that_spins_is_stopped_in_the_checker_s_short_runs",
+    "test_a_loop_that_swallows_the_time_limit_is_stopped_all_the_same",
+    "test_the_training_check_runs_the_learner_s_config_and_reports_its_greedy_reward",
+    "test_q_learning_on_binned_cartpole_is_reproducible_and_beats_random_play",
+    "test_online_rewards_match_example_6_6", "test_the_command_line_way_the_refusal_names_trains_cartpole",
+    "test_the_sampled_estimate_uses_the_fixed_seeds",
+    "test_check_capstone_trains_the_choices_and_passes_a_good_recipe_and_its_retrained_copies",
+    "test_good_lake_settings_trained_too_briefly_are_told_too_few_episodes",
+    "test_the_exact_optimal_table_is_graded_exactly_and_sampled_within_its_interval",
+    "test_below_the_pass_mark_raises_with_the_report_printed",
+    "test_the_hidden_test_reuses_the_visible_training",
+    "test_a_recipe_that_passed_by_the_luck_of_its_seed_fails_the_hidden_test",
+    "test_log_capstone_puts_the_score_in_the_summary_offline_by_default",
+}
 
 
 def pytest_configure(config):
     config.addinivalue_line("markers", "browser: drives Debian's Chromium (slow)")
     config.addinivalue_line("markers", "slow: real tools or processes, tens of seconds")
+    config.addinivalue_line("markers", "notebooks: runs whole notebooks (nbval runs the lessons too)")
 
 
 def pytest_collection_modifyitems(items):

@@ -5,26 +5,13 @@ import random
 import gymnasium as gym
 import numpy as np
 
-MASK = 2**64 - 1
-GOLDEN = 0x9E3779B97F4A7C15
-
-
-def splitmix64(state):
-    """Vigna's splitmix64 generator, written from its published definition."""
-    while True:
-        state = (state + GOLDEN) & MASK
-        z = state
-        z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & MASK
-        z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & MASK
-        yield z ^ (z >> 31)
-
 
 def coins(seed, run=0):
-    """Double Q-learning's coin flips for a run, as the package documents them: the top bits of
-    splitmix64 seeded with output number seed + run * 2**32 + 1 of splitmix64 started at 0."""
-    skipped = (seed + (run << 32)) * GOLDEN & MASK  # splitmix64's state is a counter: jump ahead
-    for value in splitmix64(next(splitmix64(skipped))):
-        yield value >> 63
+    """Double Q-learning's coin flips for a run, as the package documents them: True when a
+    uniform draw of numpy's default_rng([seed, run, 1]) falls below 0.5."""
+    generator = np.random.default_rng([seed, run, 1])
+    while True:
+        yield generator.random() < 0.5
 
 
 def tabular_control(config, algorithm):
@@ -53,8 +40,8 @@ def tabular_control(config, algorithm):
         action = choose(state, eps)
         for _ in range(config.max_steps):
             _, new_state, reward, done = model[state][action][0]
-            if double:
-                learner, valuer = (qa, qb) if next(flips) else (qb, qa)
+            if double:  # heads: table B learns, A values its choice
+                learner, valuer = (qb, qa) if next(flips) else (qa, qb)
                 best = learner[new_state].index(max(learner[new_state]))
                 future = valuer[new_state][best]
             else:

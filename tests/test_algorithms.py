@@ -1,11 +1,13 @@
 """The table of algorithms: each entry's vector future agrees with its scalar rule, and the coin is fair."""
 
+import itertools
+
 import numpy as np
 import pytest
-from references import coins, splitmix64
+from references import coins
 
 from qlearn_helpers import QLearnError
-from qlearn_helpers.algorithms import ALGORITHMS, check_algorithm, coin, coin_key
+from qlearn_helpers.algorithms import ALGORITHMS, check_algorithm, coin_generator
 
 
 def scalar_target(alg, row, other_row, reward, terminated, gamma, epsilon, next_action):
@@ -13,11 +15,8 @@ def scalar_target(alg, row, other_row, reward, terminated, gamma, epsilon, next_
     q, other = np.zeros((2, len(row))), np.zeros((2, len(row)))
     q[1], other[1] = row, other_row  # state 0 -> state 1
     tables = (q,) if alg.n_tables == 1 else (q, other)
-    if alg.on_policy:
-        return alg.update(*tables, 0, 0, reward, 1, next_action, terminated, 1.0, gamma)
-    if alg.uses_epsilon:
-        return alg.update(*tables, 0, 0, reward, 1, terminated, 1.0, gamma, epsilon)
-    return alg.update(*tables, 0, 0, reward, 1, terminated, 1.0, gamma)
+    return alg.update(*tables, state=0, action=0, reward=reward, new_state=1, terminated=terminated,
+                      learning_rate=1.0, discount_factor=gamma, **alg.extra(next_action, epsilon))
 
 
 @pytest.mark.parametrize("name", ALGORITHMS)
@@ -54,26 +53,11 @@ def test_the_table_lists_the_course_algorithms_in_order():
             check_algorithm(bad)
 
 
-def test_coin_is_splitmix64s_top_bit_in_both_forms():
-    key = coin_key(7, run=3)
-    stream = splitmix64(key)
-    want = [next(stream) >> 63 for _ in range(200)]
-    assert [coin(key, t) for t in range(200)] == want
-    vector = coin(np.full(200, key, dtype=np.uint64), np.arange(200, dtype=np.uint64))
-    assert vector.tolist() == want
-    first = splitmix64(1234567)  # the generator's published test vector
-    assert next(first) == 6457827717110365317
-    for seed, run in [(0, 0), (42, 0), (5, 9)]:
-        reference = coins(seed, run)
-        assert [coin(coin_key(seed, run), t) for t in range(50)] == [next(reference) for _ in range(50)]
-
-
-def test_coin_is_fair_and_its_streams_independent():
+def test_coin_is_fair_and_each_run_flips_its_own():
     n = 40_000
-    flips = coin(np.full(n, coin_key(0), dtype=np.uint64), np.arange(n, dtype=np.uint64)).astype(float)
-    other = coin(np.full(n, coin_key(0, run=1), dtype=np.uint64), np.arange(n, dtype=np.uint64))
-    limit = 4.5 * np.sqrt(0.25 / n)
+    flips = np.array(list(itertools.islice(coins(0), n)), dtype=float)
+    other = np.array(list(itertools.islice(coins(0, run=1), n)), dtype=float)
+    limit = 4.5 * 0.5 / np.sqrt(n)
     assert abs(flips.mean() - 0.5) < limit
-    assert abs((flips[1:] == flips[:-1]).mean() - 0.5) < limit  # no memory from step to step
     assert abs((flips == other).mean() - 0.5) < limit  # runs flip their own coins
-    assert coin_key(0) != coin_key(1) != coin_key(0, run=1)
+    assert coin_generator(0).random() == np.random.default_rng([0, 0, 1]).random()

@@ -6,7 +6,8 @@ import pytest
 from gymnasium import spaces
 
 from qlearn_helpers import Config, QLearnError, evaluate_agent, make_env, train
-from qlearn_helpers.binning import CARTPOLE_RANGES, MAX_CELLS, BinObservation
+from qlearn_helpers.binning import CARTPOLE_RANGES, BinObservation
+from qlearn_helpers.config import MAX_CELLS
 
 
 def reference_cell(observation, bins, ranges):

@@ -232,7 +232,7 @@ def test_moving_the_explorers_slider_redraws_its_figure(page, lab):
     import json
     import statistics
 
-    rel = Path("notebooks/08_explorer.ipynb")
+    rel = Path("notebooks/09_explorer.ipynb")
     open_and_run_all(page, lab, rel)
     picture = page.locator("img.widget-image")
     page.wait_for_function("() => document.querySelector('img.widget-image')?.src", timeout=60_000)

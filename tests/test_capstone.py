@@ -6,22 +6,25 @@ import numpy as np
 import pytest
 
 from qlearn_helpers import Config, QLearnError, make_env, train
-from qlearn_helpers.batched import evaluate_many, train_many
-from qlearn_helpers.capstone import (
+from qlearn_helpers.course.many_runs import evaluate_many, train_many
+from qlearn_helpers.course.oracle import (
+    best_return,
+    greedy_return,
+    random_return,
+    timeout_share,
+    value_iteration,
+)
+from qlearn_helpers.grading import ExerciseError
+from qlearn_helpers.grading.capstone import (
     CAPSTONE_WORLDS,
     EVAL_EPISODES,
     PASS_SHARE,
     SCORE,
-    best_return,
     check_capstone,
     grade_capstone,
     log_capstone,
-    random_return,
     share_of_best,
-    timeout_share,
 )
-from qlearn_helpers.checks import ExerciseError
-from qlearn_helpers.oracle import greedy_return, value_iteration
 from qlearn_helpers.training import TrainingResult
 
 LAKE, TAXI = CAPSTONE_WORLDS["FrozenLake8x8"], CAPSTONE_WORLDS["Taxi"]
@@ -118,7 +121,7 @@ def test_timeout_share_of_a_wall_pusher_a_solver_and_a_sampled_policy(lake, lake
 
 
 def test_shares_are_shown_rounded_down():
-    from qlearn_helpers.capstone import percent
+    from qlearn_helpers.grading.capstone import percent
 
     assert [percent(x) for x in (0.9996, 1.0, 1.0000000000000115, 0.95, -0.0004)] == [
         "99.9 %", "100.0 %", "100.0 %", "95.0 %", "-0.1 %"]
@@ -155,7 +158,7 @@ def test_the_sampled_estimate_uses_the_fixed_seeds(lake_star):
 @pytest.fixture
 def quick(monkeypatch):
     """Hints do not depend on the sampled estimate: sample 50 episodes instead of 1,000."""
-    from qlearn_helpers import capstone
+    from qlearn_helpers.grading import capstone
 
     monkeypatch.setattr(capstone, "EVAL_EPISODES", 50)
 
@@ -269,7 +272,7 @@ def test_check_capstone_trains_the_choices_and_passes_a_good_recipe_and_its_retr
 
 
 def test_the_hidden_test_reuses_the_visible_training(monkeypatch, capsys):
-    from qlearn_helpers import capstone
+    from qlearn_helpers.grading import capstone
 
     calls = []
     monkeypatch.setattr(capstone, "train", lambda *a, **k: calls.append(1) or train(*a, **k))

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from gymnasium.wrappers import RecordEpisodeStatistics, TimeLimit
 
-import qlearn_helpers.checking as checking
+import qlearn_helpers.grading.judging as checking
 from qlearn_helpers import (
     Config,
     decay_epsilon,
@@ -22,8 +22,8 @@ from qlearn_helpers import (
     sarsa_update,
     train,
 )
-from qlearn_helpers.checks import (
-    ExerciseError,
+from qlearn_helpers.grading import ExerciseError
+from qlearn_helpers.grading.checks import (
     check_decay_epsilon,
     check_double_q_learning_update,
     check_epsilon_greedy,
@@ -81,7 +81,8 @@ def test_seed_is_keyword_only():
 
 
 def test_other_seeds_draw_other_cases():
-    from qlearn_helpers import checks, loop_checks
+    from qlearn_helpers.grading import checks
+    from qlearn_helpers.grading import loops as loop_checks
 
     assert checks._decay_cases(0) != checks._decay_cases(1)
     a, b = checks.transitions(0), checks.transitions(1)
@@ -385,7 +386,7 @@ def inline_everything(env, config, rng):
 
 
 def time_limit_inside(env, config, rng):
-    # a cap of its own (truncated at max_steps), and chapter 4's statistics wrapper
+    # a cap of its own (truncated at max_steps), and chapter 5's statistics wrapper
     env = RecordEpisodeStatistics(TimeLimit(env, config.max_steps))
     Qtable = initialize_q_table(env.observation_space.n, env.action_space.n)
     for episode in range(config.n_training_episodes):
@@ -593,7 +594,7 @@ def test_the_audit_s_wrong_answers_fail_on_every_case_set(check, fn, seed):
 def test_the_self_loop_case_of_the_audit_is_among_the_cases():
     # Q=[[0, 1]], s = s' = 0, a = 0: the split update gives 7.25 instead of 5.45 there; the cases
     # hold such self-loops, where the updated cell is the best next action.
-    from qlearn_helpers.checks import transitions
+    from qlearn_helpers.grading.checks import transitions
 
     loops = [c for qs, c in transitions(0) if c["state"] == c["new_state"] and not c["terminated"]
              and c["action"] == np.argmax(qs[0][c["state"]])]

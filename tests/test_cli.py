@@ -9,7 +9,7 @@ import imageio.v3 as iio
 import numpy as np
 import pytest
 
-from qlearn_helpers.cli import build_parser, config_from_args
+from qlearn_helpers.command.cli import build_parser, config_from_args
 
 
 def run_cli(*args, cwd, timeout=240):
@@ -125,17 +125,17 @@ def test_help_shows_the_value_each_flag_will_use(capsys):
     assert "--wandb {auto,online,offline,disabled}" in text and "(default: auto)" in text
 
 
-def test_every_config_field_has_a_flag_and_its_help():
+def test_every_config_field_has_a_flag_and_its_help(capsys):
     import dataclasses
 
     from qlearn_helpers import Config
     from qlearn_helpers.config import FIELD_DOCS
 
-    parser = build_parser()
-    train = parser._subparsers._group_actions[0].choices["train"]
-    by_dest = {action.dest: action for action in train._actions}
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(["train", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
     for field in dataclasses.fields(Config):
-        assert FIELD_DOCS[field.name].split()[0] in by_dest[field.name].help
+        assert " ".join(FIELD_DOCS[field.name].split()) in text, field.name
 
 
 def test_flags_reach_the_config_with_their_types():
@@ -154,16 +154,18 @@ def test_flags_reach_the_config_with_their_types():
     assert config.eval_seed == (3, 10, 11, 12, 20) and config.n_eval_episodes == 5
 
 
-def test_algorithm_choices_are_the_algorithm_table():
+def test_algorithm_choices_are_the_algorithm_table(capsys):
     from qlearn_helpers.algorithms import ALGORITHMS
 
-    train = build_parser()._subparsers._group_actions[0].choices["train"]
-    [action] = [a for a in train._actions if a.dest == "algorithm"]
-    assert list(action.choices) == list(ALGORITHMS)
+    for name in ALGORITHMS:
+        assert build_parser().parse_args(["train", "--algorithm", name]).algorithm == name
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(["train", "--algorithm", "td_lambda"])
+    assert f"(choose from {', '.join(map(repr, ALGORITHMS))})" in capsys.readouterr().err
 
 
 def test_env_options_are_typed():
-    from qlearn_helpers.cli import env_options
+    from qlearn_helpers.command.cli import env_options
 
     assert env_options(["is_slippery=false", "map_name=4x4", "reward_schedule=1.5", "size=8",
                         "flag=True", "x=none"]) == {

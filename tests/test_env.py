@@ -2,8 +2,9 @@ import numpy as np
 import pytest
 
 from qlearn_helpers import QLearnError, make_env, transition_table
-from qlearn_helpers.env import find_env_id, grid_shape, toy_text_ids
-from qlearn_helpers.policies import check_q_table
+from qlearn_helpers.errors import check_q_table
+from qlearn_helpers.transitions import grid_shape
+from qlearn_helpers.worlds import find_env_id, toy_text_ids
 
 
 def test_the_articles_v0_id_points_to_v1():
@@ -107,7 +108,7 @@ def test_the_refusal_of_a_continuous_world_gives_the_python_and_the_command_line
 
 
 def test_the_command_line_way_the_refusal_names_trains_cartpole(tmp_path, capsys):
-    from qlearn_helpers.cli import main
+    from qlearn_helpers.command.cli import main
 
     status = main(["train", "--env", "CartPole-v1", "--env-option", "bins=6", "--episodes", "50",
                    "--wandb", "disabled", "--no-progress", "--out", str(tmp_path)])

@@ -4,7 +4,7 @@ import pytest
 from gymnasium.wrappers import TimeLimit
 
 from qlearn_helpers import QLearnError, evaluate_agent, make_env, record_frames, save_gif
-from qlearn_helpers.evaluation import write_greedy_gif
+from qlearn_helpers.recording import greedy_frames
 
 
 def safe_path_table():
@@ -28,7 +28,7 @@ def test_policy_along_the_cliff_edge_falls_every_time(cliff):
 
 
 def test_stochastic_env_gives_a_spread_and_seeds_make_it_repeatable():
-    from qlearn_helpers.oracle import value_iteration
+    from qlearn_helpers.course.oracle import value_iteration
 
     env = make_env("FrozenLake-v1")
     q, _ = value_iteration(env, 0.99)
@@ -67,7 +67,9 @@ def test_frames_of_the_optimal_path(rgb_cliff):
 
 
 def test_frames_stop_at_max_steps_when_the_policy_never_arrives(rgb_cliff):
-    frames = record_frames(rgb_cliff, np.zeros((48, 4)), 7)  # all ties -> always "up"
+    wanders = np.zeros((48, 4))
+    wanders[36, 0], wanders[24, 2] = 1, 1  # up from the start, down again, and so on
+    frames = record_frames(make_env("CliffWalkingSlippery-v1", render_mode="rgb_array"), wanders, 7)
     assert frames.shape[0] == 8
 
 
@@ -98,10 +100,12 @@ def test_frames_stop_on_truncation_even_without_a_step_cap_being_hit():
 
 
 def test_frames_in_memory_are_capped():
-    from qlearn_helpers.evaluation import MAX_FRAMES
+    from qlearn_helpers.recording import MAX_FRAMES
 
-    env = make_env("CliffWalking-v1", render_mode="rgb_array")
-    assert record_frames(env, np.zeros((48, 4)), 10_000).shape[0] == MAX_FRAMES
+    env = make_env("CliffWalkingSlippery-v1", render_mode="rgb_array")
+    stuck = np.zeros((48, 4))
+    stuck[:, 0] = 1.0  # always up: never ends, never a certain loop
+    assert record_frames(env, stuck, 10_000).shape[0] == MAX_FRAMES
 
 
 def test_frames_need_an_rgb_env(cliff):
@@ -122,68 +126,40 @@ def read_gif(path):
     return iio.imread(path, index=None)
 
 
-def test_greedy_gif_of_the_optimal_path_has_every_frame(rgb_cliff, tmp_path):
-    gif = write_greedy_gif(rgb_cliff, safe_path_table(), 99, tmp_path / "path.gif")
-    assert (gif.frames, gif.note) == (14, "")
-    frames = record_frames(rgb_cliff, safe_path_table(), 99)
-    back = read_gif(gif.path)
-    assert back.shape[:3] == frames.shape[:3]
-    assert np.abs(back[..., :3].astype(int) - frames).mean() < 8  # 256 colours per frame: close
-    assert [p.name for p in tmp_path.iterdir()] == ["path.gif"]
+def test_the_gif_of_the_optimal_path_has_every_frame(rgb_cliff, tmp_path):
+    recording = greedy_frames(rgb_cliff, safe_path_table(), 99)
+    assert (len(recording.frames), recording.note) == (14, "")
+    path = save_gif(recording.frames, tmp_path / "path.gif")
+    back = read_gif(path)
+    assert back.shape[:3] == np.stack(recording.frames).shape[:3]
+    assert np.abs(back[..., :3].astype(int) - np.stack(recording.frames)).mean() < 8  # 256 colours: close
 
 
-def test_greedy_gif_stops_where_the_path_loops(rgb_cliff, tmp_path):
+def test_the_recording_stops_where_the_path_loops(rgb_cliff):
     # all ties -> always "up": 36, 24, 12, 0, then 0 again
-    gif = write_greedy_gif(rgb_cliff, np.zeros((48, 4)), 99, tmp_path / "loop.gif")
-    assert gif.frames == 5 and "came back to state 0" in gif.note and "for ever" in gif.note
-    assert read_gif(gif.path).shape[0] == 5
+    recording = greedy_frames(rgb_cliff, np.zeros((48, 4)), 99)
+    assert len(recording.frames) == 5
+    assert "came back to state 0" in recording.note and "for ever" in recording.note
 
 
-def test_greedy_gif_in_a_slippery_world_runs_to_its_caps(tmp_path):
+def test_the_recording_in_a_slippery_world_runs_to_its_caps():
     env = make_env("CliffWalkingSlippery-v1", render_mode="rgb_array")
-    env.reset(seed=0)
     stuck = np.zeros((48, 4))
     stuck[:, 0] = 1.0  # always up: slips sideways but never ends, and never a certain loop
-    gif = write_greedy_gif(env, stuck, 1_000, tmp_path / "a.gif", max_frames=30, seed=0)
-    assert (gif.frames, gif.note) == (30, "stopped at max_frames=30 before the episode ended")
-    gif = write_greedy_gif(env, stuck, 12, tmp_path / "b.gif", seed=0)
-    assert (gif.frames, gif.note) == (13, "stopped at max_steps=12 before the episode ended")
+    recording = greedy_frames(env, stuck, 1_000, seed=0, max_frames=30)
+    assert len(recording.frames) == 30
+    assert recording.note == "stopped at max_frames=30 before the episode ended"
+    recording = greedy_frames(env, stuck, 12, seed=0)
+    assert len(recording.frames) == 13
+    assert recording.note == "stopped at max_steps=12 before the episode ended"
 
 
-def test_greedy_gif_streams_frames_instead_of_holding_them(tmp_path):
-    import tracemalloc
-
-    env = make_env("CliffWalkingSlippery-v1", render_mode="rgb_array")
-    frame_bytes = env.reset(seed=0) and env.render().nbytes
-    stuck = np.zeros((48, 4))
-    stuck[:, 0] = 1.0
-    tracemalloc.start()
-    gif = write_greedy_gif(env, stuck, 1_000, tmp_path / "long.gif", max_frames=200, seed=0)
-    peak = tracemalloc.get_traced_memory()[1]
-    tracemalloc.stop()
-    assert gif.frames == 200 and peak < 20 * frame_bytes, (peak, frame_bytes)
-
-
-def test_an_interrupted_gif_leaves_nothing_behind(tmp_path):
-    class Interrupting(TimeLimit):
-        def step(self, action):
-            if self._elapsed_steps == 5:
-                raise KeyboardInterrupt
-            return super().step(action)
-
-    env = Interrupting(make_env("CliffWalking-v1", render_mode="rgb_array"), 100)
-    (tmp_path / "old.gif").write_bytes(b"a finished GIF from before")
-    with pytest.raises(KeyboardInterrupt):
-        write_greedy_gif(env, safe_path_table(), 99, tmp_path / "old.gif")
-    assert [p.name for p in tmp_path.iterdir()] == ["old.gif"]
-    assert (tmp_path / "old.gif").read_bytes() == b"a finished GIF from before"
-
-
-def test_greedy_gif_refuses_what_it_cannot_record(cliff, rgb_cliff, tmp_path):
+def test_the_recording_refuses_what_it_cannot_record(cliff, rgb_cliff):
     with pytest.raises(QLearnError, match="render_mode='rgb_array'"):
-        write_greedy_gif(cliff, safe_path_table(), 99, tmp_path / "x.gif")
+        greedy_frames(cliff, safe_path_table(), 99)
     with pytest.raises(QLearnError, match="floats"):
-        write_greedy_gif(rgb_cliff, np.zeros((48, 4), dtype=int), 99, tmp_path / "x.gif")
+        greedy_frames(rgb_cliff, np.zeros((48, 4), dtype=int), 99)
     with pytest.raises(QLearnError, match="max_steps"):
-        write_greedy_gif(rgb_cliff, safe_path_table(), 10**30, tmp_path / "x.gif")
-    assert not list(tmp_path.iterdir())
+        greedy_frames(rgb_cliff, safe_path_table(), 10**30)
+    with pytest.raises(QLearnError, match="at least one frame"):
+        save_gif([], "never.gif")

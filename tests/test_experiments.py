@@ -5,20 +5,20 @@ import pytest
 from references import maximization_bias_lefts
 
 from qlearn_helpers import make_env, transition_table
-from qlearn_helpers.batched import evaluate_many, train_many
-from qlearn_helpers.experiments import (
+from qlearn_helpers.course.experiments import (
     BOOK_CLIFF,
     alpha_sweep,
     common_greedy_paths,
     compare_algorithms,
     evaluate_runs,
+    greedy_path,
     grid_sweep,
     left_share,
     looping_runs,
     maximization_bias,
     student_t_95,
 )
-from qlearn_helpers.policies import greedy_path
+from qlearn_helpers.course.many_runs import evaluate_many, train_many
 
 
 @pytest.fixture(scope="module")
@@ -77,7 +77,7 @@ def test_common_paths_and_the_share_of_looping_runs(book):
 
 
 def test_evaluate_runs_interval_contains_the_mean_and_narrows_with_more_runs():
-    from qlearn_helpers.oracle import value_iteration
+    from qlearn_helpers.course.oracle import value_iteration
 
     Q, _ = value_iteration(make_env("FrozenLake-v1"), 0.99)
     few = evaluate_runs("FrozenLake-v1", np.stack([Q] * 4), 200, 100, seed=0)
@@ -94,7 +94,7 @@ def test_student_t_95_matches_the_printed_table(df, printed):
 
 
 def test_an_interval_from_10_runs_uses_t_not_the_normal_1_96():
-    from qlearn_helpers.oracle import value_iteration
+    from qlearn_helpers.course.oracle import value_iteration
 
     Q, _ = value_iteration(make_env("FrozenLake-v1"), 0.99)
     Qtables = np.stack([Q] * 5 + [np.zeros_like(Q)] * 5)  # about 0.74 and exactly 0: a wide spread

@@ -5,8 +5,8 @@ import pytest
 from PIL import Image
 
 from qlearn_helpers import QLearnError
-from qlearn_helpers import explorer as ex
 from qlearn_helpers.algorithms import ALGORITHMS
+from qlearn_helpers.course import explorer as ex
 from qlearn_helpers.worlds import WORLDS
 
 GREEDY = dict(max_epsilon=0.0, min_epsilon=0.0, decay_rate=0.0)
@@ -104,7 +104,7 @@ def test_settings_start_from_the_worlds_tuned_config():
     for name, world in WORLDS.items():
         config = ex.Settings(name).config
         assert config == world.config.replace(
-            n_training_episodes=min(world.config.n_training_episodes, ex.MAX_EPISODES))
+            n_training_episodes=min(world.config.n_training_episodes, ex.MAX_SLIDER_EPISODES))
 
 
 def test_bad_settings_are_refused_with_the_allowed_values():
@@ -166,7 +166,7 @@ def test_choosing_a_world_loads_its_tuned_config_and_retrains_once(monkeypatch, 
     calls = []
     real = ex.retrain
     monkeypatch.setattr(ex, "retrain", lambda s: calls.append(s) or real(s))
-    monkeypatch.setattr(ex, "MAX_EPISODES", 100)  # keep the retraining short
+    monkeypatch.setattr(ex, "MAX_SLIDER_EPISODES", 100)  # keep the retraining short
     explorer = ex.Explorer(runs=1)
     explorer.controls["world"].value = world
     assert [s.world for s in calls] == ["CliffWalking", world]
@@ -196,7 +196,7 @@ def evaluation(world, algorithm="q_learning", **changes):
     return ex.retrain(settings(world, algorithm, runs=5, **changes))[1]["mean"]
 
 
-def test_the_things_chapter_8_asks_to_try_do_what_it_says():
+def test_the_things_chapter_9_asks_to_try_do_what_it_says():
     # 1. A greedy learner on the cliff: zeros are optimistic there, -100 is pessimistic.
     assert evaluation("CliffWalking", **GREEDY) == -13
     assert evaluation("CliffWalking", initial_value=-100.0, **GREEDY) < -13

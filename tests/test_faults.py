@@ -21,8 +21,9 @@ import imageio.v3 as iio
 import numpy as np
 import pytest
 
-from qlearn_helpers import cli
-from qlearn_helpers.cli import MAX_GIF_FRAMES, RunFolder, Signals, Stopped, main
+from qlearn_helpers.command.cli import main
+from qlearn_helpers.command.run_folder import RunFolder
+from qlearn_helpers.command.signals import Signals, Stopped
 
 KEY = "k" * 40
 CLOSED = "http://127.0.0.1:9"
@@ -471,277 +472,18 @@ def test_a_real_signal_during_a_write_waits_until_the_file_is_complete(tmp_path)
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # handlers restored
 
 
-# ---------------------------------------------------------------- memory and time stay bounded
-
-def test_a_greedy_path_stuck_in_place_gives_a_short_gif_and_a_note(home, tmp_path):
-    out = tmp_path / "runs"
-    proc, seconds = run_cli("--discount-factor", "0", "--max-steps", "3000", "--episodes", "20",
-                            "--eval-episodes", "5",
-                            "--no-progress", "--wandb", "disabled", "--out", str(out), env=cli_env(home))
-    assert proc.returncode == 0, proc.stderr
-    [note] = lines(proc.stderr)
-    assert note.startswith("note: the GIF stopped after") and "came back to state" in note and "loop" in note
-    folder = the_folder(out)
-    frames = iio.imread(folder / "greedy_path.gif", index=None)
-    assert 2 <= len(frames) <= 49  # at most every state once, then the repeat
-    assert summary_of(folder)["gif_note"] == note
-    assert seconds < 120
-
-
-def test_gif_frames_are_capped_where_the_path_cannot_be_told_to_loop(tmp_path):
-    from qlearn_helpers import Config
-
-    with Signals() as signals:
-        run = RunFolder(tmp_path, signals, {})
-        config = Config(n_training_episodes=1, max_steps=5000, discount_factor=0.0)
-        path, frames, note = cli.write_gif(run, config,
-                                           {"is_slippery": True}, np.zeros((48, 4)))
-    assert frames == MAX_GIF_FRAMES
-    assert note == f"note: the GIF stopped at max_frames={MAX_GIF_FRAMES} before the episode ended"
-    assert len(iio.imread(path, index=None)) <= MAX_GIF_FRAMES
-
-
-class HalfWorkingServer:
-    """A local W&B stand-in: it accepts the key (the viewer query) and its telemetry, then refuses the run."""
-
-    def __init__(self):
-        from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
-
-        asked = self.asked = []
-
-        class Handler(BaseHTTPRequestHandler):
-            def do_POST(self):
-                body = self.rfile.read(int(self.headers.get("Content-Length") or 0))
-                asked.append(self.path)
-                if self.path.startswith("/sdk/otel/"):
-                    code, out = 200, b""
-                elif b"viewer" in body and b"mutation" not in body:
-                    code, out = 200, json.dumps({"data": {"viewer": {"id": "me"}}}).encode()
-                else:
-                    code, out = 403, b'{"errors": [{"message": "permission denied"}]}'
-                self.send_response(code)
-                self.send_header("Content-Length", str(len(out)))
-                self.end_headers()
-                self.wfile.write(out)
-
-            def log_message(self, *args):
-                pass
-
-        self.server = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
-        self.url = f"http://127.0.0.1:{self.server.server_port}"
-        threading.Thread(target=self.server.serve_forever, daemon=True).start()
-
-
-def test_a_server_that_refuses_the_run_after_training_gets_an_offline_copy(home, tmp_path):
-    server = HalfWorkingServer()
-    out = tmp_path / "runs"
-    try:
-        proc, seconds = run_cli(*TINY, "--episodes", "300", "--seed", "5", "--wandb", "online",
-                                "--out", str(out),
-                                env=cli_env(home, WANDB_MODE=None, WANDB_API_KEY=KEY,
-                                            WANDB_BASE_URL=server.url))
-    finally:
-        server.server.shutdown()
-    assert proc.returncode == 0, proc.stderr
-    [note] = lines(proc.stderr)
-    assert note.startswith("note: W&B online failed (") and note.endswith("saving the W&B run offline")
-    folder = the_folder(out)
-    assert_complete(folder)
-    assert summary_of(folder)["wandb_mode"] == "offline" and "wandb sync" in proc.stdout
-    assert server.asked.count("/graphql") >= 3  # asked before training, again after, then refused
-    assert seconds < 120
-
-
-# ---------------------------------------------------------------- streams that cannot be written
-
-def test_a_closed_stdout_pipe_keeps_the_finished_run(home, tmp_path):
-    """`qlearn train ... | head -1`, unbuffered: the reader goes after the first line."""
-    out = tmp_path / "runs"
-    proc = subprocess.Popen([sys.executable, "-m", "qlearn_helpers", "train", *TINY, "--wandb", "offline",
-                             "--out", str(out)], env=cli_env(home, PYTHONUNBUFFERED="1"),
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, stdin=subprocess.DEVNULL)
-    first = proc.stdout.readline()
-    proc.stdout.close()  # what head does after its line
-    stderr = proc.stderr.read().decode()
-    assert proc.wait(timeout=120) == 0, stderr
-    assert first.startswith(b"mean_reward=") and "Traceback" not in stderr and "Broken pipe" not in stderr
-    folder = the_folder(out)
-    assert_complete(folder)
-    summary = summary_of(folder)
-    assert summary["mean_reward"] is not None and summary["not_done"] == [] and not summary["interrupted"]
-
-
-@pytest.mark.parametrize("stream", ["stdout", "stderr"])
-def test_a_full_stdout_or_stderr_keeps_the_finished_run(home, tmp_path, stream):
-    """>/dev/full and 2>/dev/full (the progress bar on, so stderr is written all along)."""
-    out = tmp_path / "runs"
-    with open("/dev/full", "w") as full:
-        proc = subprocess.run([sys.executable, "-m", "qlearn_helpers", "train", "--episodes", "30",
-                               "--seed", "3", "--wandb", "offline", "--out", str(out)],
-                              env=cli_env(home), stdin=subprocess.DEVNULL, timeout=120,
-                              capture_output=False, **{stream: full},
-                              **{"stderr" if stream == "stdout" else "stdout": subprocess.PIPE})
-    other = (proc.stderr if stream == "stdout" else proc.stdout).decode()
-    assert proc.returncode == 0, other
-    assert "Traceback" not in other and "Errno" not in other
-    folder = the_folder(out)
-    assert_complete(folder)
-    summary = summary_of(folder)
-    assert summary["mean_reward"] is not None and summary["not_done"] == [] and summary["gif_frames"] > 0
-
-
-@pytest.fixture
-def tiny_disk(tmp_path):
-    """A tmpfs of 8 KB (two pages: config.json and summary.json fill it); root only."""
-    disk = tmp_path / "disk"
-    disk.mkdir()
-    if not AS_ROOT or subprocess.run(["mount", "-t", "tmpfs", "-o", "size=8k", "tmpfs", str(disk)],
-                                     capture_output=True).returncode:
-        pytest.skip("needs root and mount to make a full disk")
-    yield disk
-    subprocess.run(["umount", str(disk)], check=True)
-
-
-def test_a_full_disk_names_the_file_and_the_summary_keeps_the_training(home, tiny_disk):
-    proc, _ = run_cli(*TINY, "--wandb", "disabled", "--out", str(tiny_disk), env=cli_env(home))
-    assert proc.returncode == 1, proc.stderr
-    [line] = lines(proc.stderr)
-    assert "Traceback" not in line
-    assert line.startswith("qlearn train: error during training: cannot write ") and \
-        "q_table.npy: No space left on device" in line
-    folder = the_folder(tiny_disk)
-    summary = summary_of(folder)  # rewritten over its last version: no room for a new file
-    assert summary["episodes_trained"] == 30 and summary["env_steps"] > 0
-    assert summary["failed"]["step"] == "training" and "q_table.npy" in summary["failed"]["error"]
-    assert_no_partial_files(folder)
-
-
-def strict_json(path):
-    def refuse(constant):
-        raise ValueError(f"{path.name} holds {constant}, which strict JSON does not allow")
-    return json.loads(path.read_text(), parse_constant=refuse)
-
-
-def test_env_options_are_kept_as_strict_json(capsys, tmp_path):
-    status = main(["train", "--out", str(tmp_path), *TINY, "--wandb", "disabled", "--env", "FrozenLake-v1",
-                   "--env-option", "success_rate=0.5", "--env-option", "is_slippery=true"])
-    assert status == 0, capsys.readouterr().err
-    folder = the_folder(tmp_path)
-    assert strict_json(folder / "config.json")["env_options"] == {"success_rate": 0.5, "is_slippery": True}
-    assert strict_json(folder / "summary.json")["env_options"] == {"success_rate": 0.5, "is_slippery": True}
-
-
-# ---------------------------------------------------------------- signals at the very start and end
-
-def test_ctrl_c_while_the_file_list_prints_keeps_the_complete_folder(home, tmp_path):
-    """stdout is a pipe nobody reads: the command blocks printing the list, then gets Ctrl-C."""
-    import fcntl
-
-    out = tmp_path / "runs"
-    read_end, write_end = os.pipe()
-    # One write fills the pipe but for room for the mean_reward line (a later write can only join
-    # the last page of a pipe): the command then blocks as it prints the list of files.
-    os.write(write_end, b"x" * (fcntl.fcntl(write_end, 1032) - 120))  # 1032: F_GETPIPE_SZ
-    proc = subprocess.Popen([sys.executable, "-m", "qlearn_helpers", "train", *TINY, "--wandb", "disabled",
-                             "--out", str(out)], env=cli_env(home, PYTHONUNBUFFERED="1"), stdout=write_end,
-                            stderr=(tmp_path / "stderr").open("w"), stdin=subprocess.DEVNULL)
-    os.close(write_end)
-    try:
-        deadline = time.time() + 90
-        while not list(out.glob("*/summary.json")) or summary_of(the_folder(out))["not_done"]:
-            assert proc.poll() is None, "the command ended before its run was complete"
-            assert time.time() < deadline, "the run was not complete within 90 s"
-            time.sleep(0.05)
-        time.sleep(1.0)  # now blocked writing the list
-        assert proc.poll() is None, "the command did not block: the pipe had room for the list"
-        proc.send_signal(signal.SIGINT)
-        time.sleep(0.5)
-        with os.fdopen(read_end, "rb") as reader:  # let it finish printing
-            read_end = None
-            printed = reader.read()
-        status = proc.wait(timeout=60)
-    finally:
-        if read_end is not None:
-            os.close(read_end)
-        proc.kill()
-    stderr = (tmp_path / "stderr").read_text()
-    assert status == 0, stderr
-    assert "nothing kept" not in stderr and "Traceback" not in stderr
-    assert printed.rstrip().endswith(b"training_error.png")
-    summary = summary_of(the_folder(out))
-    assert summary["not_done"] == [] and not summary["interrupted"]
-
-
-def test_a_signal_as_the_last_step_is_recorded_is_no_interruption(capsys, monkeypatch, tmp_path):
-    written = RunFolder.write
-
-    def write_then_signal(self, name, write):
-        path = written(self, name, write)
-        if name == "summary.json" and not self.summary["not_done"]:
-            with self.signals.held():  # as if SIGTERM came while the last summary was written
-                os.kill(os.getpid(), signal.SIGTERM)
-                time.sleep(0.1)
-        return path
-
-    monkeypatch.setattr(RunFolder, "write", write_then_signal)
-    status = main(["train", "--out", str(tmp_path), *TINY, "--wandb", "disabled"])
-    captured = capsys.readouterr()
-    assert status == 0, captured.err
-    assert "interrupted" not in captured.err and "run folder:" in captured.out
-    summary = summary_of(the_folder(tmp_path))
-    assert summary["not_done"] == [] and summary["interrupted"] is False
-
-
-def test_ctrl_c_during_the_start_up_imports_is_one_line(home, tmp_path):
-    out = tmp_path / "runs"
-    proc = start_cli(*TINY, "--wandb", "disabled", "--out", str(out), env=cli_env(home))
-    deadline = time.time() + 60
-    while "numpy" not in Path(f"/proc/{proc.pid}/maps").read_text():  # gymnasium & co. still to come
-        assert time.time() < deadline and proc.poll() is None
-        time.sleep(0.002)
-    stop(proc, signal.SIGINT)
-    status, _, stderr = finish(proc)
-    assert status in (-signal.SIGINT, 130), stderr
-    assert lines(stderr) in (["interrupted while starting; nothing done"],
-                             ["qlearn train: interrupted before training finished anything; nothing kept"])
-    assert not out.exists() or not list(out.iterdir())
-
-
-# ---------------------------------------------------------------- memory
-
-def test_training_keeps_about_8_bytes_a_step_and_24_an_episode(cliff):
-    import tracemalloc
-
-    from qlearn_helpers import Config, train
-
-    config = Config(n_training_episodes=2000)
-    train(cliff, config.replace(n_training_episodes=5), progress=False)  # imports and caches first
-    tracemalloc.start()
-    try:
-        result = train(cliff, config, progress=False)
-        peak = tracemalloc.get_traced_memory()[1]
-    finally:
-        tracemalloc.stop()
-    steps = len(result.training_error)
-    # A list of Python floats took 32 bytes a step and more (6.6 MB here); arrays take 8, never twice.
-    assert peak < 12 * steps + 64 * 2000 + 500_000, f"{peak:,} bytes for {steps:,} steps"
-
-
 # ---------------------------------------------------------------- the API refuses in one clear error
 
 def _api_cases():
     from qlearn_helpers import (
         Config,
-        decay_epsilon,
         evaluate_agent,
-        evaluate_many,
-        greedy_action,
         initialize_q_table,
         make_env,
         train,
-        train_many,
-        value_iteration,
     )
+    from qlearn_helpers.course.many_runs import evaluate_many, train_many
+    from qlearn_helpers.course.oracle import value_iteration
 
     env, Q, cfg = make_env(), np.zeros((48, 4)), Config(n_training_episodes=5)
     looping = np.zeros((48, 4))
@@ -781,10 +523,8 @@ def _api_cases():
         (lambda: make_env("CliffWalking-v1", render_mode=5), "render_mode must be None, 'ansi'"),
         (lambda: make_env("CliffWalking-v1", bogus=1), "CliffWalking-v1 has no option 'bogus'"),
         (lambda: make_env("FrozenLake-v1", is_slippery="no"), "is_slippery must be true or false"),
-        (lambda: greedy_action(Q, 48), "state must be an integer in [0, 47]"),
-        (lambda: greedy_action(Q, -1), "state must be an integer in [0, 47] (a row of Qtable), got -1"),
-        (lambda: decay_epsilon(-10**6, 0.05, 1, 1), "episode must be an integer >= 0, got -1000000"),
-        (lambda: initialize_q_table(10**12, 4), "a Q-table may hold at most 100,000,000 cells"),
+        (lambda: initialize_q_table(10**12, 4), "state_space must be an integer in [1, 10,000,000]"),
+        (lambda: initialize_q_table(10**5, 10**3), "a Q-table may hold at most 10,000,000 cells"),
         (lambda: Config(eval_seed=range(10**9), n_eval_episodes=1), "eval_seed must hold at most 1,000,000"),
     ]
 
@@ -800,16 +540,10 @@ def test_the_api_refuses_bad_input_quickly_with_one_clear_error():
         assert time.perf_counter() - started < 10, f"{words!r} took too long to refuse"
 
 
-def test_decay_epsilon_of_a_huge_episode_is_min_epsilon():
-    from qlearn_helpers import decay_epsilon
-
-    assert decay_epsilon(10**400, 0.05, 1.0, 1.0) == 0.05 and decay_epsilon(10**400, 0.3, 0.3, 0.0) == 0.3
-
-
-# ---------------------------------------------------------------- python -m qlearn_helpers.sweeps
+# ---------------------------------------------------------------- python -m qlearn_helpers sweep
 
 def run_sweeps(*args):
-    return subprocess.run([sys.executable, "-m", "qlearn_helpers.sweeps", *args], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "qlearn_helpers", "sweep", *args], capture_output=True,
                           text=True, timeout=60, stdin=subprocess.DEVNULL)
 
 
@@ -822,7 +556,7 @@ def test_sweeps_refuses_a_bad_path_and_keeps_an_existing_file(tmp_path):
     mine = tmp_path / "mine.yaml"
     mine.write_text("my own sweep\n")
     proc = run_sweeps(str(mine))
-    assert proc.returncode == 2 and "exists already; pass --force to overwrite it" in proc.stderr
+    assert proc.returncode == 2 and "exists already; pass --force" in proc.stderr
     assert mine.read_text() == "my own sweep\n"
     proc = run_sweeps(str(mine), "--force")
     assert proc.returncode == 0 and mine.read_text().startswith(("#", "method", "program"))

@@ -11,8 +11,7 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from qlearn_helpers.quiz import ANSWER_KEY_MARK, answer_key
-from qlearn_helpers.quizzes import QUIZZES
+from qlearn_helpers.grading.quiz import ANSWER_KEY_MARK, answer_key, chapters
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tools"))
@@ -72,7 +71,7 @@ def check_goals(lesson, nb):
 
 
 def check_quiz(lesson, nb):
-    assert lesson.stem in QUIZZES, f"add the questions of {lesson.stem} to qlearn_helpers/quizzes.py"
+    assert lesson.stem in chapters(), f"add qlearn_helpers/grading/quizzes/{lesson.stem}.toml"
     assert section(nb, "Check yourself") is not None, "a '## Check yourself' section"
     calls = [c for c in nb.cells if c.cell_type == "code" and f'quiz("{lesson.stem}")' in c.source]
     assert len(calls) == 1, f'one cell calling quiz("{lesson.stem}")'

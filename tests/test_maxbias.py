@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from qlearn_helpers import Config, QLearnError, make_env, train, transition_table
-from qlearn_helpers.batched import evaluate_many
-from qlearn_helpers.oracle import greedy_return, value_iteration
+from qlearn_helpers.course.many_runs import evaluate_many
+from qlearn_helpers.course.oracle import greedy_return, value_iteration
 
 
 @pytest.fixture

@@ -10,9 +10,10 @@ import warnings
 import numpy as np
 import pytest
 
-from qlearn_helpers import Config, decay_epsilon, epsilon_greedy, initialize_q_table, mistakes, watch
-from qlearn_helpers.checks import (
-    ExerciseError,
+from qlearn_helpers import Config, decay_epsilon, epsilon_greedy, initialize_q_table
+from qlearn_helpers.grading import ExerciseError, mistakes
+from qlearn_helpers.grading import probes as watch
+from qlearn_helpers.grading.checks import (
     check_decay_epsilon,
     check_double_q_learning_update,
     check_epsilon_greedy,
@@ -241,7 +242,7 @@ def uses_a_name_not_yet_defined(s, a):
     return np.zeros((s, a)) + offset  # noqa: F821
 
 
-# --- exercises 4a and 6: the update rules -------------------------------------------------------
+# --- exercises 5a and 6: the update rules -------------------------------------------------------
 
 def q_update(target=None, *, new=None, returns=None, write=True):
     """A learner's q_learning_update with one part written differently."""
@@ -439,7 +440,7 @@ for name, start, fn in [
     mistake(check_double_q_learning_update, double_message(start))(fn)
 
 
-# --- exercise 5: evaluate_agent ----------------------------------------------------------------
+# --- exercise 6: evaluate_agent ----------------------------------------------------------------
 
 def evaluation(*, reset=lambda env, seed, i: env.reset(seed=seed[i]) if seed else env.reset(),
                act=lambda q, s: int(np.argmax(q[s])), steps=lambda m: m,
@@ -736,7 +737,7 @@ def one_step_too_many(env, max_steps, n_eval_episodes, Qtable, seed):
     return np.mean(totals), np.std(totals)
 
 
-# --- exercise 4b: the training loop -------------------------------------------------------------
+# --- exercise 5b: the training loop -------------------------------------------------------------
 
 def training(*, epsilon=lambda c, episode: decay_epsilon(episode, c.min_epsilon, c.max_epsilon, c.decay_rate),
              choose=lambda q, s, e, rng, env: epsilon_greedy(q, s, e, rng), flag=lambda term, trunc: term,

@@ -26,14 +26,14 @@ MISTAKES = {
                    "check_initialize_q_table"),
     "03_epsilon_greedy": ("math.exp(-decay_rate * episode)", "max(0.0, 1 - decay_rate * episode)",
                           "check_decay_epsilon"),
-    "04_training": ("            state = new_state\n", "", "check_train"),
-    "05_evaluation": ("            if terminated or truncated:\n                break\n", "",
+    "05_training": ("            state = new_state\n", "", "check_train"),
+    "06_evaluation": ("            if terminated or truncated:\n                break\n", "",
                       "check_evaluate_agent"),
-    "06_sarsa": ("Qtable[new_state, new_action]", "np.max(Qtable[new_state])", "check_sarsa_update"),
-    "09_double_q_learning": ("future = 0.0 if terminated else Qtable_b[new_state, best_next]",
+    "07_sarsa": ("Qtable[new_state, new_action]", "np.max(Qtable[new_state])", "check_sarsa_update"),
+    "10_double_q_learning": ("future = 0.0 if terminated else Qtable_b[new_state, best_next]",
                              "future = 0.0 if terminated else Qtable_a[new_state, best_next]",
                              "check_double_q_learning_update"),  # the same table chooses and values
-    "10_capstone": ("n_training_episodes=12_000", "n_training_episodes=300", "check_capstone_lake_choices"),
+    "11_capstone": ("n_training_episodes=12_000", "n_training_episodes=300", "check_capstone_lake_choices"),
 }
 
 
@@ -46,7 +46,7 @@ def tuned_learner():
     """An initialize_q_table written only for the sizes the visible check asks about."""
     import numpy as np
 
-    from qlearn_helpers.checks import check_initialize_q_table
+    from qlearn_helpers.grading.checks import check_initialize_q_table
 
     asked = []
     check_initialize_q_table(lambda s, a: asked.append((s, a)) or np.zeros((s, a)))
@@ -99,7 +99,7 @@ def graded(tmp_path_factory):
                 if name in MISTAKES and MISTAKES[name][0] in cell.source:
                     cell.source = cell.source.replace(*MISTAKES[name][:2])
         assert cells(mistaken) != cells(solved) or name not in MISTAKES, f"{name}: update MISTAKES"
-        if name == "04_training":  # a loop that works on the visible check's world only
+        if name == "05_training":  # a loop that works on the visible check's world only
             tuned = nbformat.from_dict(solved)
             by_id(tuned)["train"].source = by_id(tuned)["train"].source.replace(*CLIFF_ONLY)
             assert cells(tuned) != cells(solved)
@@ -177,8 +177,8 @@ def test_a_known_mistake_loses_that_part_and_keeps_the_others(graded):
 
 def test_the_double_q_mistake_is_named_in_the_graded_notebook(graded):
     root, _, _ = graded
-    graded_nb = nbformat.read(root / "autograded" / "mistaken" / "09_double_q_learning" /
-                              "09_double_q_learning.ipynb", as_version=4)
+    graded_nb = nbformat.read(root / "autograded" / "mistaken" / "10_double_q_learning" /
+                              "10_double_q_learning.ipynb", as_version=4)
     outputs = str(by_id(graded_nb)["check_double_q_learning_update"].outputs)
     assert "ExerciseError" in outputs and "you valued the action with the table that chose it" in outputs
 
@@ -196,10 +196,10 @@ def test_hidden_tests_run_at_grading_and_catch_code_tuned_to_the_visible_checks(
 
 def test_hidden_tests_train_on_other_worlds_than_the_visible_check(graded):
     root, _, rows = graded
-    assert cell_scores(root, "tuned", "04_training") == {"check_q_learning_update": (2, 2),
+    assert cell_scores(root, "tuned", "05_training") == {"check_q_learning_update": (2, 2),
                                                           "check_train": (0, 3)}
-    assert float(rows[("tuned", "04_training")]["score"]) == 2.0
-    graded_nb = nbformat.read(root / "autograded" / "tuned" / "04_training" / "04_training.ipynb",
+    assert float(rows[("tuned", "05_training")]["score"]) == 2.0
+    graded_nb = nbformat.read(root / "autograded" / "tuned" / "05_training" / "05_training.ipynb",
                               as_version=4)
     outputs = str(by_id(graded_nb)["check_train"].outputs)
     assert outputs.count("✓ train is correct") == 2  # the visible check and the hidden one on the cliff

@@ -23,7 +23,7 @@ def cells(nb):
 
 def test_every_chapter_is_there():
     names = {p.name for p in IPYNBS}
-    for chapter in ("01_environment", "02_q_table", "03_epsilon_greedy", "04_training", "05_evaluation"):
+    for chapter in ("01_environment", "02_q_table", "03_epsilon_greedy", "05_training", "06_evaluation"):
         assert f"{chapter}.ipynb" in names
     assert {p.stem for p in SOLUTIONS} == {p.stem for p in (ROOT / "exercises").glob("*.py")}
 
@@ -183,14 +183,14 @@ def test_the_outputs_that_matter_are_really_checked_by_nbval():
         nb = nbformat.read(ROOT / rel, as_version=4)
         inline = [c for c in nb.cells if "NBVAL_CHECK_OUTPUT" in c.source and c not in checked_cells(nb)]
         assert not inline, f"{rel}: a marker nbval cannot see (it must stand on its own line)"
-    evaluation = checked_cells(nbformat.read(ROOT / "solutions/05_evaluation.ipynb", as_version=4))
+    evaluation = checked_cells(nbformat.read(ROOT / "solutions/06_evaluation.ipynb", as_version=4))
     assert any("mean_reward=-13.0 ± 0.0" in str(c.outputs) for c in evaluation)
 
 
 def test_nbval_fails_when_a_checked_output_changes(tmp_path):
     import subprocess
 
-    text = (ROOT / "solutions/05_evaluation.ipynb").read_text()
+    text = (ROOT / "solutions/06_evaluation.ipynb").read_text()
     assert "mean_reward=-13.0 ± 0.0" in text
     changed = text.replace("mean_reward=-13.0 ± 0.0", "mean_reward=-12.0 ± 0.0")
     (tmp_path / "changed.ipynb").write_text(changed)

@@ -2,8 +2,8 @@ import numpy as np
 import pytest
 
 from qlearn_helpers import Config, make_env, train, transition_table
-from qlearn_helpers.oracle import value_iteration
-from qlearn_helpers.policies import greedy_path
+from qlearn_helpers.course.experiments import greedy_path
+from qlearn_helpers.course.oracle import value_iteration
 
 
 def test_cliff_optimum_by_hand():
@@ -41,8 +41,8 @@ def test_learned_values_on_the_optimal_path_match_q_star():
 
 
 def test_greedy_return_is_exact_by_hand_and_agrees_with_sampling():
-    from qlearn_helpers.batched import evaluate_many
-    from qlearn_helpers.oracle import greedy_return
+    from qlearn_helpers.course.many_runs import evaluate_many
+    from qlearn_helpers.course.oracle import greedy_return
 
     Q, _ = value_iteration(make_env(), 1.0)
     assert greedy_return(make_env(), Q, 99) == pytest.approx(-13)
@@ -58,7 +58,7 @@ def test_greedy_return_is_exact_by_hand_and_agrees_with_sampling():
 
 def test_greedy_return_refuses_another_worlds_table():
     from qlearn_helpers import QLearnError
-    from qlearn_helpers.oracle import greedy_return
+    from qlearn_helpers.course.oracle import greedy_return
 
     for bad in (np.zeros((16, 4)), np.zeros((48, 5)), np.zeros((48, 4), dtype=int), np.full((48, 4), np.nan)):
         with pytest.raises(QLearnError, match="Qtable"):

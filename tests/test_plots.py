@@ -2,9 +2,7 @@ import numpy as np
 import pytest
 
 from qlearn_helpers import Config, make_env, train, transition_table
-from qlearn_helpers.env import find_env_id, grid_shape
-from qlearn_helpers.errors import QLearnError
-from qlearn_helpers.plots import (
+from qlearn_helpers.course.plots import (
     NO_ARROWS,
     cell_roles,
     moving_average,
@@ -12,6 +10,9 @@ from qlearn_helpers.plots import (
     plot_sweep,
     training_figures,
 )
+from qlearn_helpers.errors import QLearnError
+from qlearn_helpers.transitions import grid_shape
+from qlearn_helpers.worlds import find_env_id
 
 
 def test_moving_average_by_hand():

@@ -6,13 +6,21 @@ import re
 import pytest
 
 from qlearn_helpers.errors import QLearnError
-from qlearn_helpers.quiz import ANSWER_KEY_MARK, Quiz, answer_key, feedback, questions
-from qlearn_helpers.quizzes import QUIZZES, Choice, Question
+from qlearn_helpers.grading.quiz import (
+    ANSWER_KEY_MARK,
+    Choice,
+    Question,
+    Quiz,
+    answer_key,
+    chapters,
+    feedback,
+    questions,
+)
 
-CASES = [(chapter, n) for chapter, qs in QUIZZES.items() for n in range(len(qs))]
+CASES = [(chapter, n) for chapter in chapters() for qs in [questions(chapter)] for n in range(len(qs))]
 
 
-@pytest.mark.parametrize("chapter", QUIZZES)
+@pytest.mark.parametrize("chapter", chapters())
 def test_each_chapter_asks_three_to_five_questions(chapter):
     assert 3 <= len(questions(chapter)) <= 5
 
@@ -30,7 +38,7 @@ def test_the_right_answer_is_accepted_and_each_wrong_one_explained(chapter, n):
         assert question.choices[i].why != right.why, "a wrong answer needs its own explanation"
 
 
-@pytest.mark.parametrize("chapter", QUIZZES)
+@pytest.mark.parametrize("chapter", chapters())
 def test_the_widget_answers_at_once_and_says_why(chapter):
     shown = Quiz(chapter)
     assert len(shown.buttons) == len(shown.feedback) == len(questions(chapter))
@@ -59,7 +67,7 @@ def test_a_page_without_widgets_shows_a_short_line_not_the_widget_repr():
     assert not text.endswith("…"), "ipywidgets cuts text/plain at 110 characters"
 
 
-@pytest.mark.parametrize("chapter", QUIZZES)
+@pytest.mark.parametrize("chapter", chapters())
 def test_the_answer_key_hides_every_answer_in_details(chapter):
     key = answer_key(chapter)
     assert key.startswith(f"{ANSWER_KEY_MARK}{chapter}")
@@ -81,11 +89,11 @@ def test_unknown_chapters_and_malformed_questions_are_refused():
 
 
 def test_the_widget_and_the_answer_key_show_the_choices_in_the_same_order():
-    for chapter in QUIZZES:
+    for chapter in chapters():
         key = answer_key(chapter).replace("`", "")
         for question, buttons in zip(questions(chapter), Quiz(chapter).buttons):
             for label, index in buttons.options:
                 assert f"- {label}\n" in key + "\n"
                 assert label.endswith(question.choices[index].text.replace("`", ""))
-    places = {q.order.index(q.right) for qs in QUIZZES.values() for q in qs}
+    places = {q.order.index(q.right) for chapter in chapters() for q in questions(chapter)}
     assert places == {0, 1, 2}, "the right answer is not always in the same place"

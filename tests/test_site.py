@@ -119,8 +119,8 @@ def crawl(site):
                     target = urldefrag(link).url
                     if target.startswith(base) and target.endswith(".html") and target not in seen:
                         queue.append(target)
-                shot = {"notebooks/04_training.html": "04_training_update_rule.png",
-                        "notebooks/05_evaluation.html": "05_evaluation_gif.png"}.get(url[len(base):])
+                shot = {"notebooks/05_training.html": "05_training_update_rule.png",
+                        "notebooks/06_evaluation.html": "06_evaluation_gif.png"}.get(url[len(base):])
                 if shot:
                     anchor = page.locator("article .math, article img[src$='.gif']").last
                     anchor.scroll_into_view_if_needed()
@@ -173,7 +173,7 @@ def test_every_formula_is_typeset_and_no_raw_tex_is_left(crawl):
         assert not re.search(r"\$[^$\n]+\$|\\(frac|leftarrow|max_|alpha|gamma|varepsilon|text\{)",
                              info["prose"]), f"{url}: raw TeX in the text"
         pages_with_math += bool(info["math"])
-    chapter_4 = crawl["pages"][url_of(crawl, Path("notebooks/04_training.ipynb"))]
+    chapter_4 = crawl["pages"][url_of(crawl, Path("notebooks/05_training.ipynb"))]
     assert chapter_4["typeset"] == "typeset" and len(chapter_4["math"]) >= 3
     assert pages_with_math >= 4
 
@@ -216,20 +216,20 @@ def test_each_notebook_page_launches_itself_in_colab_and_binder(crawl, rel):
 
 
 def test_the_screenshots_are_taken(crawl):
-    for name in ("04_training_update_rule.png", "05_evaluation_gif.png"):
+    for name in ("05_training_update_rule.png", "06_evaluation_gif.png"):
         assert (ARTIFACTS / name).stat().st_size > 10_000
 
 
 def test_links_to_pages_stay_images_are_copied_and_other_files_go_to_github(tmp_path):
-    rel = Path("notebooks/04_training.ipynb")
-    staged = {rel, Path("exercises/04_training.ipynb")}
-    markdown = ("[exercise](../exercises/04_training.ipynb#4b) [solution](../solutions/04_training.ipynb) "
+    rel = Path("notebooks/05_training.ipynb")
+    staged = {rel, Path("exercises/05_training.ipynb")}
+    markdown = ("[exercise](../exercises/05_training.ipynb#4b) [solution](../solutions/05_training.ipynb) "
                 "![shot](../docs/screenshots/explorer_after_slider.png) [web](https://example.org/a.py) "
                 "[here](#recap) [gone](../nowhere.ipynb)")
     out = build_site.relink(markdown, rel, staged, tmp_path)
     github = f"https://github.com/{build.REPO}/blob/{build.BRANCH}"
-    assert out == ("[exercise](../exercises/04_training.ipynb#4b) "
-                   f"[solution]({github}/solutions/04_training.ipynb) "
+    assert out == ("[exercise](../exercises/05_training.ipynb#4b) "
+                   f"[solution]({github}/solutions/05_training.ipynb) "
                    "![shot](../docs/screenshots/explorer_after_slider.png) [web](https://example.org/a.py) "
                    "[here](#recap) [gone](../nowhere.ipynb)")
     copied = tmp_path / "docs" / "screenshots" / "explorer_after_slider.png"

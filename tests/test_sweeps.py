@@ -10,8 +10,8 @@ import pytest
 import yaml
 
 from qlearn_helpers import QLearnError
-from qlearn_helpers.cli import build_parser, config_from_args
-from qlearn_helpers.sweeps import sweep_config, sweep_names, write_sweep_config
+from qlearn_helpers.command.cli import build_parser, config_from_args
+from qlearn_helpers.command.sweeps import sweep_config, sweep_names, write_sweep_config
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -38,7 +38,7 @@ def test_sweep_config_runs_the_train_command_with_every_combination():
 def test_the_clone_keeps_the_same_text_as_the_package():
     for name in sweep_names():
         assert (ROOT / "sweeps" / f"{name}.yaml").read_text() == sweep_config(name), (
-            "run `python -m qlearn_helpers.sweeps sweeps`")
+            "run `python -m qlearn_helpers sweep sweeps --force`")
     assert sorted(p.stem for p in (ROOT / "sweeps").glob("*.yaml")) == sweep_names()
 
 
@@ -55,7 +55,7 @@ def test_an_unknown_sweep_is_refused_by_name():
 
 
 def test_the_module_writes_it_from_a_terminal(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "qlearn_helpers.sweeps", str(tmp_path)],
+    proc = subprocess.run([sys.executable, "-m", "qlearn_helpers", "sweep", str(tmp_path)],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "cliffwalking.yaml").read_text() == sweep_config()

@@ -13,7 +13,7 @@ import pytest
 import wandb
 
 from qlearn_helpers import Config, QLearnError
-from qlearn_helpers.tracking import (
+from qlearn_helpers.command.tracking import (
     Plan,
     base_url,
     keep_files_in,
@@ -321,7 +321,7 @@ def test_offline_run_gets_a_sync_command_and_keeps_wandbs_files_in_its_folder(no
 
 
 def test_a_colab_that_never_answers_costs_at_most_its_bound(no_credentials, monkeypatch):
-    import qlearn_helpers.tracking as tracking
+    import qlearn_helpers.command.tracking as tracking
 
     monkeypatch.setattr(tracking, "COLAB_SECONDS", 0.5)
     fake_colab(monkeypatch, lambda name: time.sleep(30))

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 from references import tabular_control
 
-from qlearn_helpers import Config, QLearnError, evaluate_agent, make_env, train
-from qlearn_helpers.updates import q_learning_update, sarsa_update
+from qlearn_helpers import Config, QLearnError, evaluate_agent, train
+from qlearn_helpers.tabular import q_learning_update, sarsa_update
 
 
 @pytest.mark.parametrize("algorithm, config", [
@@ -36,22 +36,32 @@ def test_update_replaces_the_algorithms_rule(cliff):
     config = Config(n_training_episodes=30, max_steps=50)
     calls = []
 
-    def spy(*args):
-        calls.append(args)
-        return q_learning_update(*args)
+    def spy(Qtable, **transition):
+        calls.append(transition)
+        return q_learning_update(Qtable, **transition)
 
     mine = train(cliff, config, progress=False, update=spy)
     package = train(cliff, config, progress=False)
     np.testing.assert_array_equal(mine.Qtable, package.Qtable)
     assert len(calls) == len(mine.training_error) == package.episode_lengths.sum()
 
-    def never_learns(Qtable, state, action, reward, new_state, new_action, terminated, lr, gamma):
+    def never_learns(Qtable, state, action, reward, new_state, new_action, terminated, learning_rate,
+                     discount_factor):
         return 0.0
 
     assert not train(cliff, config, progress=False, algorithm="sarsa", update=never_learns).Qtable.any()
     assert train(cliff, config, progress=False, algorithm="sarsa", update=sarsa_update).Qtable.any()
-    with pytest.raises(QLearnError, match="update must be a function like updates.sarsa_update"):
-        train(cliff, config, progress=False, algorithm="sarsa", update="sarsa")
+
+
+@pytest.mark.parametrize("update", [
+    "sarsa", q_learning_update,  # not a function; a function without new_action
+    lambda Qtable, state, action, reward, new_state, new_action, terminated, lr, gamma: 0.0,
+])
+def test_an_update_that_cannot_take_the_rules_arguments_is_refused_before_training(cliff, update):
+    with pytest.raises(QLearnError, match=r"update must take the arguments of sarsa_update: \(Qtable, "
+                                          r"state, action, reward, new_state, new_action, terminated"):
+        train(InterruptAfter(cliff, 0), Config(n_training_episodes=5), progress=False, algorithm="sarsa",
+              update=update)
 
 
 def test_after_300_episodes_the_greedy_policy_scores_the_optimum(cliff):
@@ -147,11 +157,11 @@ class InterruptingUpdate:
     def __init__(self, k):
         self.left = k
 
-    def __call__(self, *args):
+    def __call__(self, Qtable, **transition):
         self.left -= 1
         if self.left < 0:
             raise KeyboardInterrupt
-        return q_learning_update(*args)
+        return q_learning_update(Qtable, **transition)
 
 
 def test_ctrl_c_inside_an_update_leaves_a_consistent_result(cliff):
@@ -161,14 +171,3 @@ def test_ctrl_c_inside_an_update_leaves_a_consistent_result(cliff):
         assert result.interrupted
         assert_consistent(result)
         assert len(result.training_error) <= k
-
-
-def test_a_state_offering_fewer_actions_is_explored_only_among_them():
-    env = make_env("MaximizationBias-v0")
-    config = Config(env_id="MaximizationBias-v0", n_training_episodes=300, max_epsilon=0.5,
-                    initial_value=-1.0, learning_rate=0.1)
-    for algorithm in ["q_learning", "sarsa", "double_q_learning"]:
-        result = train(env, config, progress=False, algorithm=algorithm)
-        assert np.all(result.Qtable[0, 2:] == -1.0)  # A's unused actions were never taken
-        assert np.all(result.Qtable[0, :2] != -1.0)  # left and right were
-        assert set(result.episode_lengths) == {1, 2}

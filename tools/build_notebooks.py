@@ -195,8 +195,8 @@ def chapter_table():
 
 
 def with_answer_keys(nb):
-    """nb with each quiz answer-key cell rewritten from the questions in qlearn_helpers/quizzes.py."""
-    from qlearn_helpers.quiz import ANSWER_KEY_MARK, answer_key
+    """nb with each quiz answer-key cell rewritten from its quiz file (qlearn_helpers/grading/quizzes/)."""
+    from qlearn_helpers.grading.quiz import ANSWER_KEY_MARK, answer_key
 
     for cell in nb.cells:
         if cell.cell_type == "markdown" and cell.source.startswith(ANSWER_KEY_MARK):

@@ -1,0 +1,54 @@
+"""W&B Sweep configurations shipped inside the package, so `wandb sweep` needs no clone (Colab too).
+
+In a notebook::
+
+    from qlearn_helpers.command.sweeps import write_sweep_config
+    path = write_sweep_config()   # writes ./cliffwalking.yaml
+    !wandb sweep {path}           # prints the sweep id; then `wandb agent <id>`
+
+In a terminal: ``python -m qlearn_helpers sweep [folder or file]``. A clone of the course
+keeps the same text in ``sweeps/`` (written by this module; a test keeps them equal).
+"""
+
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+
+from ..errors import QLearnError
+
+DEFAULT = "cliffwalking"
+
+
+def _folder():
+    return resources.files(__package__).joinpath("sweep_configs")
+
+
+def sweep_names() -> list[str]:
+    """The names of the shipped sweeps (file names without `.yaml`)."""
+    return sorted(f.name.removesuffix(".yaml") for f in _folder().iterdir() if f.name.endswith(".yaml"))
+
+
+def sweep_config(name: str = DEFAULT) -> str:
+    """The YAML text of a shipped sweep, comments included."""
+    if name not in sweep_names():
+        raise QLearnError(f"name must be one of {', '.join(sweep_names())}, got {name!r}")
+    return _folder().joinpath(f"{name}.yaml").read_text(encoding="utf-8")
+
+
+def write_sweep_config(path: str | Path = ".", name: str = DEFAULT, *, force: bool = False) -> Path:
+    """Write a shipped sweep to path (a file, or a folder that gets `<name>.yaml`); return the file.
+
+    An existing file is kept (QLearnError) unless force; so is a path that cannot be written.
+    """
+    text = sweep_config(name)
+    path = Path(path)
+    if path.is_dir():
+        path = path / f"{name}.yaml"
+    if path.exists() and not force:
+        raise QLearnError(f"{path} exists already; pass --force (force=True) to overwrite it")
+    try:
+        path.write_text(text, encoding="utf-8")
+    except OSError as err:
+        raise QLearnError(f"cannot write {path}: {err.strerror or err}") from None
+    return path

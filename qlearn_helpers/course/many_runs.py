@@ -1,0 +1,406 @@
+"""train_many() and evaluate_many(): many independent runs at once, stepping through the transition table.
+
+The semantics are train()'s, run by run: the same update rules (tabular.py, through algorithms.py),
+epsilon per episode, `max_steps` truncation, no bootstrap after a terminal
+transition, ties broken towards the lowest action (or at random, if asked).
+Two ways to run them, with the same results for the same draws:
+
+- **one by one**, in plain Python, for a few runs (numpy's per-call cost dominates
+  there): each run's tables are lists of lists, which the rules of tabular.py read
+  like arrays;
+- **in lockstep** with numpy for many: every run takes one step per iteration, each
+  with its own episode counter, so a run that finishes early never waits for a slow one.
+"""
+
+from __future__ import annotations
+
+import bisect
+from dataclasses import dataclass
+
+import gymnasium as gym
+import numpy as np
+
+from ..algorithms import check_algorithm, coin_generator, column_max
+from ..config import MAX_EVAL_EPISODES, MAX_EVAL_STEPS, MAX_SEED, MAX_STEPS, Config, check_eval_budget
+from ..errors import QLearnError, check_q_table, check_range
+from ..transitions import Transitions, transition_table
+from ..worlds import make_env
+
+FEW_RUNS = 24
+"""Up to this many runs, train_many runs them one by one in plain Python (faster than numpy there).
+
+Measured with benchmarks/benchmark.py (CPU time, 500-1,000 episodes): the two paths
+break even between 20 and 28 runs: near 26 for Q-learning and SARSA on CliffWalking,
+20 for Double Q-learning, 22 on Taxi, 28 on the slippery FrozenLake.
+"""
+TIES = ("lowest", "random")
+MAX_BYTES = 2 * 10**9
+"""Most memory train_many and evaluate_many may ask for: what a laptop can spare."""
+MAX_MANY_EVAL_STEPS = 100 * MAX_EVAL_STEPS
+"""Most steps of all of evaluate_many's episodes together: about a minute when every episode loops."""
+
+
+def _check_memory(what, n_bytes, formula):
+    if n_bytes > MAX_BYTES:
+        raise QLearnError(f"{what} would need about {n_bytes / 1e9:,.1f} GB ({formula}), more than "
+                          f"the {MAX_BYTES / 1e9:g} GB allowed: use fewer runs or episodes")
+
+
+@dataclass
+class ManyResult:
+    """What train_many() learned: one row per run."""
+
+    Qtables: np.ndarray
+    """Learned tables, runs x states x actions: what each run's greedy policy reads."""
+    episode_returns: np.ndarray
+    """Sum of rewards, runs x episodes."""
+    episode_lengths: np.ndarray
+    """Steps, runs x episodes."""
+    algorithm: str = "q_learning"
+    tables: np.ndarray | None = None
+    """Every table learned, tables x runs x states x actions (Double Q-learning: 2; Qtables is their mean)."""
+
+
+class _Draws:
+    """random() and normal() of a numpy Generator, drawn in blocks (scalar calls are slow)."""
+
+    def __init__(self, rng, block=4096):
+        self.rng, self.block, self.uniforms, self.normals = rng, block, [], []
+
+    def random(self):
+        if not self.uniforms:
+            self.uniforms = self.rng.random(self.block).tolist()
+        return self.uniforms.pop()
+
+    def normal(self):
+        if not self.normals:
+            self.normals = self.rng.standard_normal(self.block).tolist()
+        return self.normals.pop()
+
+
+def _choose_from_lists(table, transitions, draws, ties):
+    """Epsilon-greedy choose(state, epsilon) over a list-of-lists table, among the actions a state offers."""
+    offered = transitions.available_actions.tolist()
+    random_ties = ties == "random"
+
+    def choose(state, eps):
+        k = offered[state]
+        if draws.random() < eps:
+            return int(draws.random() * k)
+        row = table[state]
+        if k < len(row):
+            row = row[:k]
+        best = max(row)
+        if random_ties:
+            tied = [a for a, value in enumerate(row) if value == best]
+            return tied[int(draws.random() * len(tied))]
+        return row.index(best)
+
+    return choose
+
+
+def _flips(generator, block=4096):
+    """generator.random() < 0.5, one draw after another as train() draws them, a block at a time."""
+    while True:
+        yield from (generator.random(block) < 0.5).tolist()
+
+
+def _train_one_by_one(transitions, config, n_runs, alg, rng, seed, ties, epsilons):
+    """train_many for a few runs: each run alone, as train() runs it, on plain-Python tables and model."""
+    draws = _Draws(rng)
+    next_state, reward, ends = (transitions.next_state.tolist(), transitions.reward.tolist(),
+                                transitions.terminated.tolist())
+    noise = transitions.reward_std.tolist() if transitions.reward_std.any() else None
+    cum_prob = np.cumsum(transitions.prob, axis=2).tolist()
+    cum_start = np.cumsum(transitions.start).tolist()
+    last_outcome, last_state = transitions.prob.shape[2] - 1, transitions.n_states - 1
+    shape = (transitions.n_states, transitions.n_actions)
+    lr, gamma = config.learning_rate, config.discount_factor
+    all_tables = np.zeros((alg.n_tables, n_runs, *shape))
+    returns = np.zeros((n_runs, config.n_training_episodes))
+    lengths = np.zeros((n_runs, config.n_training_episodes), dtype=np.int64)
+    for run in range(n_runs):
+        tables = tuple(np.full(shape, config.initial_value).tolist() for _ in range(alg.n_tables))
+        policy = tables[0] if alg.n_tables == 1 else [[2 * v for v in row] for row in tables[0]]
+        choose = _choose_from_lists(policy, transitions, draws, ties)
+        coin = _flips(coin_generator(seed, run))
+        for episode, eps in enumerate(epsilons.tolist()):
+            state = min(bisect.bisect_right(cum_start, draws.random()), last_state)
+            action = choose(state, eps)
+            total = 0.0
+            for step in range(1, config.max_steps + 1):  # noqa: B007 (the length, after the loop)
+                k = min(bisect.bisect_right(cum_prob[state][action], draws.random()), last_outcome) \
+                    if last_outcome else 0
+                s2, r, done = next_state[state][action][k], reward[state][action][k], ends[state][action][k]
+                if noise and noise[state][action][k]:
+                    r += noise[state][action][k] * draws.normal()
+                new_action = choose(s2, eps) if alg.on_policy else None
+                learning = tables[::-1] if alg.n_tables == 2 and next(coin) else tables
+                alg.update(*learning, state=state, action=action, reward=r, new_state=s2, terminated=done,
+                           learning_rate=lr, discount_factor=gamma, **alg.extra(new_action, eps))
+                if alg.n_tables == 2:
+                    policy[state][action] = tables[0][state][action] + tables[1][state][action]
+                if not alg.on_policy:
+                    new_action = choose(s2, eps)
+                total += r
+                state, action = s2, new_action
+                if done:
+                    break
+            returns[run, episode] = total
+            lengths[run, episode] = step
+        all_tables[:, run] = tables
+    return all_tables, returns, lengths
+
+
+class _LockstepCoins:
+    """Double Q-learning's coins of many runs: run r draws coin_generator(seed, r) as train() does.
+
+    Every live run takes one step per lockstep iteration, so all of them are at the same
+    draw of their own coin stream: one column of a block of draws serves them all.
+    """
+
+    def __init__(self, seed, n_runs, block=4096):
+        self.generators = [coin_generator(seed, run) for run in range(n_runs)]
+        self.block, self.t = max(16, min(block, 4_000_000 // n_runs)), 0
+        self.heads = None
+
+    def next(self, live):
+        if self.t % self.block == 0:
+            self.heads = np.array([g.random(self.block) < 0.5 for g in self.generators])
+        column = self.heads[:, self.t % self.block]
+        self.t += 1
+        return column[live]
+
+
+class _Lockstep:
+    """The transition table flattened for fast lookups, and the random draws of many runs at once."""
+
+    def __init__(self, transitions, rng, ties):
+        self.rng, self.n_actions, self.n_outcomes = rng, transitions.n_actions, transitions.prob.shape[2]
+        self.next_state = transitions.next_state.reshape(-1)  # index (s * n_actions + a) * n_outcomes + k
+        self.mean_reward = transitions.reward.reshape(-1)
+        self.reward_std = transitions.reward_std.reshape(-1) if transitions.reward_std.any() else None
+        self.terminated = transitions.terminated.reshape(-1)
+        self.cum_prob = np.cumsum(transitions.prob, axis=2).reshape(-1, self.n_outcomes)
+        self.cum_start = np.cumsum(transitions.start)
+        certain_start = np.isclose(transitions.start.max(), 1)
+        self.single_start = int(np.argmax(transitions.start)) if certain_start else None
+        offered = transitions.available_actions
+        self.offered = None if np.all(offered == self.n_actions) else offered
+        self.unoffered = None if self.offered is None else np.arange(self.n_actions) >= offered[:, None]
+        self.random_ties = ties == "random"
+
+    def actions(self, rows, epsilon, states):
+        """Epsilon-greedy over each row of Q values (changed in place), among the actions its state offers."""
+        u = self.rng.random((3 if self.random_ties else 2, len(rows)))
+        k = self.n_actions if self.offered is None else self.offered[states]
+        random_actions = (u[1] * k).astype(np.int64)
+        if self.offered is not None:
+            masked = np.flatnonzero(k < self.n_actions)
+            rows[masked] = np.where(self.unoffered[states[masked]], -np.inf, rows[masked])
+        greedy = rows.argmax(axis=1)
+        if self.random_ties:
+            best = rows == column_max(rows)[:, None]
+            ties = np.flatnonzero(np.count_nonzero(best, axis=1) > 1)
+            if ties.size:  # pick the nth of the tied maxima, n uniform
+                nth = (u[2, ties] * np.count_nonzero(best[ties], axis=1)).astype(np.int64)
+                greedy[ties] = (best[ties].cumsum(axis=1) > nth[:, None]).argmax(axis=1)
+        return np.where(u[0] < epsilon, random_actions, greedy)
+
+    def starts(self, n):
+        if self.single_start is not None:
+            return np.full(n, self.single_start)
+        return np.minimum(np.searchsorted(self.cum_start, self.rng.random(n), side="right"),
+                          len(self.cum_start) - 1)
+
+    def outcomes(self, states, actions):
+        """Flat index of a sampled outcome of each (state, action)."""
+        sa = states * self.n_actions + actions
+        if self.n_outcomes == 1:
+            return sa
+        u = self.rng.random(len(sa))[:, None]
+        k = np.minimum((u >= self.cum_prob[sa]).sum(axis=1), self.n_outcomes - 1)
+        return sa * self.n_outcomes + k
+
+    def rewards(self, out):
+        """The reward of each sampled outcome: its mean, plus noise where the world has some."""
+        if self.reward_std is None:
+            return self.mean_reward[out]
+        return self.mean_reward[out] + self.reward_std[out] * self.rng.standard_normal(len(out))
+
+
+def _train_in_lockstep(transitions, config, n_runs, alg, rng, seed, ties, epsilons):
+    """train_many for many runs: every table in one array, one numpy step per iteration for all runs."""
+    m = _Lockstep(transitions, rng, ties)
+    n_states, n_actions, n_episodes = transitions.n_states, transitions.n_actions, config.n_training_episodes
+    lr, gamma, size = config.learning_rate, config.discount_factor, n_runs * n_states
+    # Row k * size + r * n_states + s holds table k's values of run r in state s.
+    Q = np.full((alg.n_tables * size, n_actions), config.initial_value)
+    Qflat = Q.reshape(-1)
+
+    def acting(rows):
+        """The values the policy reads: the table, or Double Q-learning's sum of the two."""
+        return np.take(Q, rows, axis=0) if alg.n_tables == 1 else Q[rows] + Q[rows + size]
+
+    offset = np.arange(n_runs) * n_states
+    coins = _LockstepCoins(seed, n_runs) if alg.n_tables == 2 else None
+    returns = np.zeros((n_runs, n_episodes))
+    lengths = np.zeros((n_runs, n_episodes), dtype=np.int64)
+    episode = np.zeros(n_runs, dtype=np.int64)
+    steps = np.zeros(n_runs, dtype=np.int64)
+    total = np.zeros(n_runs)
+    state = m.starts(n_runs)
+    action = m.actions(acting(offset + state), epsilons[0], state)  # read by on-policy algorithms only
+    live = slice(None)  # all runs, until some finish their episodes
+
+    while True:
+        s, eps, rows = state[live], epsilons[episode[live]], offset[live]
+        # SARSA acts as its last target assumed; the others choose from the values as they are now.
+        a = action[live] if alg.on_policy else m.actions(acting(rows + s), eps, s)
+        out = m.outcomes(s, a)
+        s2, r, term = m.next_state[out], m.rewards(out), m.terminated[out]
+        steps[live] += 1
+        total[live] += r
+        learning = other = rows
+        if alg.n_tables == 2:  # as train(): heads (a draw below 0.5) swap the tables' roles
+            heads = coins.next(live)
+            learning, other = rows + np.where(heads, size, 0), rows + np.where(heads, 0, size)
+        next_action = m.actions(acting(rows + s2), eps, s2) if alg.on_policy else None
+        next_rows = np.take(Q, learning + s2, axis=0)
+        other_rows = next_rows if alg.n_tables == 1 else np.take(Q, other + s2, axis=0)
+        future = alg.future(next_rows, other_rows, next_action, eps)
+        cell = (learning + s) * n_actions + a
+        Qflat[cell] += lr * (r + gamma * np.where(term, 0.0, future) - Qflat[cell])
+        state[live] = s2  # s and a may be views of state and action: not used after this
+        if alg.on_policy:
+            action[live] = next_action
+
+        done = term | (steps[live] >= config.max_steps)
+        if not done.any():
+            continue
+        ended = np.flatnonzero(done) if isinstance(live, slice) else live[done]
+        returns[ended, episode[ended]] = total[ended]
+        lengths[ended, episode[ended]] = steps[ended]
+        episode[ended] += 1
+        total[ended], steps[ended] = 0.0, 0
+        state[ended] = m.starts(ended.size)
+        if alg.on_policy:
+            action[ended] = m.actions(acting(offset[ended] + state[ended]),
+                                      epsilons[np.minimum(episode[ended], n_episodes - 1)], state[ended])
+        if episode[ended].max() >= n_episodes:
+            live = np.flatnonzero(episode < n_episodes)
+            if not live.size:
+                break
+    return Q.reshape(alg.n_tables, n_runs, n_states, n_actions), returns, lengths
+
+
+def _world(env_id, env_kwargs) -> tuple[gym.Env, Transitions]:
+    """The (closed) environment and its transition table."""
+    env = make_env(env_id, **env_kwargs)
+    env.close()
+    return env, transition_table(env)
+
+
+def train_many(env_id: str, config: Config, n_runs: int, algorithm: str = "q_learning",
+               seed: int | None = None, *, ties: str = "lowest", **env_kwargs: object) -> ManyResult:
+    """Train n_runs independent agents with config, all at once, from the world's transition table.
+
+    Args:
+        env_id: a registered id (make_env's rules); env_kwargs go to make_env, e.g. is_slippery=False.
+        config: the hyperparameters of every run (config.env_id is not used: env_id is).
+        n_runs: how many independent runs.
+        algorithm: a name in ALGORITHMS.
+        seed: seeds all runs together (default config.seed); the same seed gives the same result.
+        ties: how the greedy choice breaks ties: "lowest" action, as train() does, or "random"
+            (Sutton & Barto's figures).
+
+    Returns:
+        A ManyResult, one row per run.
+
+    Example:
+        >>> from qlearn_helpers import Config
+        >>> from qlearn_helpers.course.many_runs import evaluate_many, train_many
+        >>> many = train_many("CliffWalking-v1", Config(n_training_episodes=300), 20, seed=0)
+        >>> many.Qtables.shape, many.episode_returns.shape
+        ((20, 48, 4), (20, 300))
+        >>> evaluate_many("CliffWalking-v1", many.Qtables, 1, 99).mean()
+        np.float64(-13.0)
+    """
+    alg = check_algorithm(algorithm)
+    if not isinstance(config, Config):
+        raise QLearnError(f"config must be a Config, e.g. Config(n_training_episodes=500), got {config!r}")
+    n_runs = check_range("n_runs", n_runs, 1, 10**7, integer=True)
+    if ties not in TIES:
+        raise QLearnError(f"ties must be one of {', '.join(TIES)}; got {ties!r}")
+    seed = config.seed if seed is None else check_range("seed", seed, 0, MAX_SEED, integer=True)
+    _, transitions = _world(env_id, env_kwargs)
+    cells = transitions.n_states * transitions.n_actions
+    _check_memory("train_many", n_runs * (16 * config.n_training_episodes + 8 * cells * (alg.n_tables + 1)),
+                  f"n_runs x (16 bytes x n_training_episodes + 8 bytes x {cells} cells x "
+                  f"{alg.n_tables + 1} tables) = {n_runs:,} x ({16 * config.n_training_episodes:,} + "
+                  f"{8 * cells * (alg.n_tables + 1):,}) bytes")
+    rng = np.random.default_rng(seed)
+    epsilons = config.min_epsilon + (config.max_epsilon - config.min_epsilon) * np.exp(
+        -config.decay_rate * np.arange(config.n_training_episodes))
+    train_runs = _train_one_by_one if n_runs <= FEW_RUNS else _train_in_lockstep
+    tables, returns, lengths = train_runs(transitions, config, n_runs, alg, rng, seed, ties, epsilons)
+    return ManyResult(tables.mean(axis=0) if alg.n_tables > 1 else tables[0], returns, lengths,
+                      algorithm, tables)
+
+
+def evaluate_many(env_id: str, Qtables: np.ndarray, n_episodes: int, max_steps: int, seed: int = 0,
+                  **env_kwargs: object) -> np.ndarray:
+    """Greedy returns of each table over n_episodes episodes of at most max_steps steps.
+
+    Args:
+        env_id: a registered id; env_kwargs go to make_env.
+        Qtables: one table (states x actions) or a stack of them (runs x states x actions).
+        n_episodes: episodes per table (n_episodes x max_steps at most config.MAX_EVAL_STEPS,
+            as in evaluate_agent; all tables together at most MAX_MANY_EVAL_STEPS).
+        max_steps: step cap per episode.
+        seed: seeds the world's randomness.
+
+    Returns:
+        An array runs x episodes of total rewards (one row for a single table).
+
+    Example:
+        >>> from qlearn_helpers import make_env
+        >>> from qlearn_helpers.course.many_runs import evaluate_many
+        >>> from qlearn_helpers.course.oracle import value_iteration
+        >>> Q, _ = value_iteration(make_env("FrozenLake-v1"), 0.99)
+        >>> wins = evaluate_many("FrozenLake-v1", Q, 10_000, 100, seed=0)
+        >>> wins.shape, round(float(wins.mean()), 1)
+        ((1, 10000), 0.7)
+    """
+    n_episodes = check_range("n_episodes", n_episodes, 1, MAX_EVAL_EPISODES, integer=True)
+    max_steps = check_range("max_steps", max_steps, 1, MAX_STEPS, integer=True)
+    check_eval_budget(n_episodes, max_steps, "n_episodes")
+    seed = check_range("seed", seed, 0, MAX_SEED, integer=True)
+    env, transitions = _world(env_id, env_kwargs)
+    Qtables = np.asarray(Qtables) if isinstance(Qtables, (list, tuple)) else Qtables
+    if getattr(Qtables, "ndim", 0) == 2:
+        Qtables = Qtables[None]
+    Qtables = check_q_table(Qtables, env, name="Qtables", stacked=True)
+    n_runs = Qtables.shape[0]
+    if n_runs * n_episodes * max_steps > MAX_MANY_EVAL_STEPS:
+        raise QLearnError(
+            f"runs x n_episodes x max_steps must be at most {MAX_MANY_EVAL_STEPS:,} (a greedy policy "
+            f"that loops plays every step), got {n_runs:,} x {n_episodes:,} x {max_steps:,}")
+    _check_memory("evaluate_many", 48 * n_runs * n_episodes,
+                  f"48 bytes x runs x n_episodes = 48 x {n_runs:,} x {n_episodes:,}")
+    m = _Lockstep(transitions, np.random.default_rng(seed), "lowest")
+    n_states = transitions.n_states
+    greedy = Qtables.argmax(axis=2).reshape(-1)  # run r, state s -> greedy[r * n_states + s]
+    agents = np.repeat(np.arange(n_runs), n_episodes) * n_states  # every (run, episode) at once
+    state = m.starts(agents.size)
+    totals = np.zeros(agents.size)
+    live = np.arange(agents.size)
+    for _ in range(max_steps):
+        s = state[live]
+        out = m.outcomes(s, greedy[agents[live] + s])
+        totals[live] += m.rewards(out)
+        state[live] = m.next_state[out]
+        live = live[~m.terminated[out]]
+        if not live.size:
+            break
+    return totals.reshape(n_runs, n_episodes)

@@ -1,0 +1,200 @@
+"""Figures: moving averages of training, a Q-table drawn over its grid, paths and sweeps."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+from ..errors import QLearnError, check_range
+from ..transitions import grid_shape, transition_table
+
+if TYPE_CHECKING:
+    import gymnasium as gym
+
+    from ..training import TrainingResult
+    from ..transitions import Transitions
+
+UP, RIGHT, DOWN, LEFT = (0, 1), (1, 0), (0, -1), (-1, 0)  # as (dx, dy) on screen
+ARROWS = {
+    "CliffWalkingEnv": (UP, RIGHT, DOWN, LEFT),
+    "FrozenLakeEnv": (LEFT, DOWN, RIGHT, UP),
+}
+"""Screen direction of each action, per grid world: the two number their moves differently."""
+
+PANELS = {
+    "episode_reward": ("episode_returns", "Episode reward", "reward"),
+    "episode_length": ("episode_lengths", "Episode length", "steps"),
+    "training_error": ("training_error", "Training |TD error|", "|TD error|"),
+}
+"""File stem -> (TrainingResult field, title, y label) of the three training plots.
+
+The TD error is averaged by size, |delta|: signed errors of both signs would cancel out.
+"""
+
+
+MAX_CURVE_POINTS = 5_000
+"""Most points a moving-average curve draws (matplotlib keeps about 80 bytes a point while drawing)."""
+
+
+def panel_values(result: TrainingResult, attr: str) -> np.ndarray:
+    """The series a training panel averages: |TD error| for the error, the field itself otherwise."""
+    values = np.asarray(getattr(result, attr), dtype=float)
+    return np.abs(values) if attr == "training_error" else values
+
+
+def moving_average(values: Sequence[float] | np.ndarray, window: int) -> np.ndarray:
+    """Mean of each run of `window` consecutive values; the window shrinks to fit short series."""
+    values = np.asarray(values, dtype=float)
+    if values.size == 0:
+        return values
+    window = min(check_range("window", window, 1, np.inf, integer=True), values.size)
+    cumsum = np.cumsum(np.insert(values, 0, 0.0))
+    return (cumsum[window:] - cumsum[:-window]) / window
+
+
+def plot_moving_average(ax: Axes, values: Sequence[float] | np.ndarray, window: int, title: str, ylabel: str,
+                        xlabel: str) -> None:
+    """Draw one moving-average curve on ax, with the window used in the title."""
+    smooth = moving_average(values, window)
+    used = min(window, max(len(values), 1))
+    every = max(1, len(smooth) // MAX_CURVE_POINTS)  # a figure shows a few thousand points, not millions
+    ax.plot((np.arange(len(smooth)) + used)[::every], smooth[::every])
+    ax.set(title=f"{title} (moving average, window {used})", xlabel=xlabel, ylabel=ylabel)
+    ax.grid(alpha=0.3)
+
+
+def training_figures(result: TrainingResult, window: int = 500) -> dict[str, Figure]:
+    """The article's three plots as separate figures: {file stem: Figure}."""
+    figures = {}
+    for stem, (attr, title, ylabel) in PANELS.items():
+        fig = Figure(figsize=(6, 3.5), layout="constrained")
+        xlabel = "step" if attr == "training_error" else "episode"
+        plot_moving_average(fig.add_subplot(), panel_values(result, attr), window, title, ylabel, xlabel)
+        figures[stem] = fig
+    return figures
+
+
+def plot_training(result: TrainingResult, window: int = 500) -> Figure:
+    """The three moving-average panels (reward, length, TD error) side by side in one figure."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 3, figsize=(15, 3.8), layout="constrained")
+    for ax, (attr, title, ylabel) in zip(axes, PANELS.values()):
+        xlabel = "step" if attr == "training_error" else "episode"
+        plot_moving_average(ax, panel_values(result, attr), window, title, ylabel, xlabel)
+    return fig
+
+
+def cell_roles(transitions: Transitions) -> np.ndarray:
+    """Per state: 'stand' (the agent can be there), 'goal'/'end' (episode ends on entering) or 'never'."""
+    roles = np.full(transitions.n_states, "never", dtype=object)
+    possible = transitions.prob > 0
+    ends = possible & transitions.terminated
+    if ends.any():
+        roles[transitions.next_state[ends]] = "end"
+        best = ends & (transitions.reward == transitions.reward[ends].max())
+        roles[transitions.next_state[best]] = "goal"
+    roles[transitions.next_state[possible & ~transitions.terminated]] = "stand"
+    roles[transitions.start > 0] = "stand"
+    return roles
+
+
+NO_ARROWS = "no arrows yet: in every cell all actions are tied,\nso no action is preferred"
+"""The note a Q-table plot carries when no cell has an action that stands out."""
+
+
+def plot_q_table(Qtable: np.ndarray, env: gym.Env, ax: Axes | None = None,
+                 title: str = "max Q per state and greedy action", arrows: bool = True) -> Axes:
+    """Heatmap of max_a Q[s, a] over the grid, with each cell's greedy action as an arrow.
+
+    Cells the agent never stands on are grey: G marks the goal, H other episode ends
+    (FrozenLake's holes); CliffWalking's cliff cells are plain grey. A cell whose
+    actions are all tied (a fresh table) gets no arrow: no action is preferred yet,
+    and when no cell has one the plot says so.
+    """
+    import matplotlib.pyplot as plt
+
+    shape = grid_shape(env)
+    if shape is None:
+        raise QLearnError(f"env: {env.spec.id} states are not grid cells, so there is no grid to draw; "
+                          "plot_q_table draws CliffWalking and FrozenLake")
+    if ax is None:
+        _, ax = plt.subplots(figsize=(max(4, shape[1] * 0.75), max(2.5, shape[0] * 0.75)),
+                             layout="constrained")
+    Qtable = np.asarray(Qtable)
+    roles = cell_roles(transition_table(env))
+    arrows_of = ARROWS[type(env.unwrapped).__name__]
+    values = np.ma.masked_array(Qtable.max(axis=1), mask=roles != "stand").reshape(shape)
+    cmap = plt.get_cmap("viridis").with_extremes(bad="lightgrey")
+    image = ax.imshow(values, cmap=cmap)
+    ax.figure.colorbar(image, ax=ax, shrink=0.8, label="best value, max Q(s, a)")
+    for s in np.flatnonzero(np.isin(roles, ("goal", "end"))):
+        row, col = divmod(int(s), shape[1])
+        ax.text(col, row, "G" if roles[s] == "goal" else "H", ha="center", va="center",
+                fontsize=12, weight="bold")
+    preferred = (roles == "stand") & (Qtable.max(axis=1) > Qtable.min(axis=1))
+    learned = np.flatnonzero(preferred) if arrows else []
+    if len(learned):
+        rows, cols = np.divmod(learned, shape[1])
+        dx, dy = np.array([arrows_of[a] for a in Qtable[learned].argmax(axis=1)]).T
+        # One quiver for all arrows; rows grow downwards on an image, hence -dy.
+        ax.quiver(cols, rows, dx, -dy, angles="xy", scale_units="xy", scale=1 / 0.7,
+                  pivot="middle", color="white", width=0.006)
+    elif arrows:
+        ax.text(0.5, 0.5, NO_ARROWS, transform=ax.transAxes, ha="center", va="center",
+                bbox={"boxstyle": "round", "facecolor": "white", "alpha": 0.9})
+    ax.set(title=title, xticks=range(shape[1]), yticks=range(shape[0]), xlabel="column",
+           ylabel="row")
+    return ax
+
+
+def plot_learning_curves(ax: Axes, curves: Mapping[str, np.ndarray], smooth: int = 10,
+                         ylim: tuple[float, float] | None = None) -> Axes:
+    """Mean return per episode over runs for each {label: runs x episodes}, with a 25-75 % band.
+
+    Each run is first smoothed with a moving average of `smooth` episodes.
+    """
+    for label, returns in curves.items():
+        smoothed = np.array([moving_average(run, smooth) for run in np.asarray(returns)])
+        x = np.arange(smoothed.shape[1]) + min(smooth, np.asarray(returns).shape[1])
+        line, = ax.plot(x, smoothed.mean(axis=0), label=f"{label} (mean)")
+        low, high = np.percentile(smoothed, [25, 75], axis=0)
+        ax.fill_between(x, low, high, color=line.get_color(), alpha=0.2)
+    ax.set(xlabel="episode", ylabel="sum of rewards during episode", ylim=ylim)
+    ax.grid(alpha=0.3)
+    ax.legend(title=f"{len(np.asarray(returns))} runs; band: 25-75 %")
+    return ax
+
+
+def plot_paths(ax: Axes, paths: Mapping[str, Sequence[int]], env: gym.Env) -> Axes:
+    """Draw {label: list of states} over the grid, with the cells the agent never stands on in grey."""
+    shape = grid_shape(env)
+    roles = cell_roles(transition_table(env)).reshape(shape)
+    ax.imshow(np.where(roles == "stand", 1.0, 0.6), cmap="gray", vmin=0, vmax=1)
+    for i, (label, path) in enumerate(paths.items()):
+        shift = (i - (len(paths) - 1) / 2) * 0.12  # keep overlapping paths apart
+        rows, cols = np.divmod(np.asarray(path), shape[1])
+        ax.plot(cols + shift, rows + shift, marker="o", ms=3, lw=2,
+                label=f"{label} ({len(path) - 1} steps)")
+    ax.set(xticks=range(shape[1]), yticks=range(shape[0]), xlabel="column", ylabel="row")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))
+    return ax
+
+
+def plot_sweep(ax: Axes, table: np.ndarray, alphas: Sequence[float], epsilons: Sequence[float], title: str,
+               label: str) -> Axes:
+    """Heatmap of a sweep table (alphas x epsilons), each cell's value written in it."""
+    table = np.asarray(table, dtype=float)
+    image = ax.imshow(table, cmap="viridis")
+    ax.set(xticks=range(len(epsilons)), xticklabels=epsilons, yticks=range(len(alphas)),
+           yticklabels=alphas, xlabel="epsilon (fixed)", ylabel="step size alpha", title=title)
+    middle = (table.min() + table.max()) / 2
+    for (i, j), value in np.ndenumerate(table):
+        ax.text(j, i, f"{value:.0f}", ha="center", va="center",
+                color="black" if value > middle else "white")
+    ax.figure.colorbar(image, ax=ax, label=label)
+    return ax

@@ -1,0 +1,492 @@
+"""What the checkers hand the learner's code so they can watch it: an rng, an env and a time limit.
+
+- `ProbeRng` is a real numpy Generator (same numbers as `default_rng`) that writes every
+  draw into a log. Its `random()` returns a number that also logs what it is compared with,
+  so `rng.random() < epsilon` tells the checker the epsilon used, however the code is written.
+- `WatchedEnv` logs every reset and step into the same log, and stops a loop that steps past
+  `max_steps`, past the end of an episode, or resets too often.
+- `run_limited` stops code that runs longer than a few seconds without touching either.
+
+Stopping happens by raising `Stop`, a BaseException: a learner's `except Exception` cannot
+swallow it. A bare `except:` can; so once stopped, `halt` also traces the learner's frames and
+raises `Stop` again at their next line, which leaves any handler (normal runs are not traced).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import math
+import os
+import random
+import sys
+import threading
+from collections.abc import Callable, Collection, Sequence
+from dataclasses import dataclass, field
+from typing import Any, NoReturn, SupportsFloat, TypeVar
+
+import gymnasium as gym
+import numpy as np
+import numpy.typing as npt
+
+_T = TypeVar("_T")
+_Size = int | tuple[int, ...] | None
+"""The shape of a draw, as numpy takes it: None for one number."""
+_Log = list[tuple[Any, ...]]
+"""What the checkers watched, in order: ("coin", ...), ("draw", ...), ("reset", ...), ("step", ...)."""
+
+
+class Stop(BaseException):
+    """Stops the learner's code; its message says why."""
+
+
+class _TimedOut(BaseException):
+    pass
+
+
+_GRADING = os.path.dirname(os.path.abspath(__file__)) + os.sep
+"""Code in this folder is the checker's own: a Stop lets it run on, to report."""
+
+
+def _checkers(frame):
+    return frame.f_code.co_filename.startswith(_GRADING)
+
+
+def _raise_stop(message):
+    def tracer(frame, event, arg):
+        if _checkers(frame):
+            return None  # the checker's own frames run on, to report the Stop
+        if event == "line":
+            raise Stop(message)
+        return tracer
+    return tracer
+
+
+def halt(message: str) -> NoReturn:
+    """Raise Stop(message), and again at the next line the learner's code runs if it catches it.
+
+    A trace function raising an error is switched off by Python, so every further env.step
+    or rng draw of the learner's halts again; run_limited restores the previous trace.
+    """
+    tracer = _raise_stop(message)
+    frame, learner = sys._getframe(1), False
+    while frame is not None:  # the learner's frames: between the checker's here and its caller's
+        if not _checkers(frame):
+            frame.f_trace, learner = tracer, True
+        elif learner:
+            break
+        frame = frame.f_back
+    sys.settrace(tracer)
+    raise Stop(message)
+
+
+def run_limited(fn: Callable[[], _T], seconds: float, message: str | Callable[[], str]) -> _T:
+    """fn() in this thread, stopped with Stop(message) if it runs longer than seconds.
+
+    message may be a function, asked when the time is up (it may look at what fn did).
+    """
+    thread, lock = threading.get_ident(), threading.Lock()
+    previous_trace = sys.gettrace()
+    state = {"running": True, "fired": False, "timer": None}
+
+    def arm(delay):
+        state["timer"] = threading.Timer(delay, fire)
+        state["timer"].daemon = True
+        state["timer"].start()
+
+    def fire():
+        with lock:
+            if state["running"]:
+                state["fired"] = True
+                # Raised in the learner's thread at its next Python instruction.
+                ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(thread),
+                                                           ctypes.py_object(_TimedOut))
+                arm(1.0)  # again, in case the learner's code caught it (except BaseException)
+
+    arm(seconds)
+    try:
+        try:
+            return fn()
+        finally:
+            if sys.gettrace() is not previous_trace:  # halt() traced the learner's code
+                sys.settrace(previous_trace)  # first: what follows must not be traced
+            with lock:
+                state["running"] = False
+                state["timer"].cancel()
+            if state["fired"]:  # fired while fn was returning: drop it if still pending
+                ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(thread), None)
+    except _TimedOut:
+        raise Stop(message() if callable(message) else message) from None
+
+
+class GlobalRandomness:
+    """Tells whether code drew from np.random's or Python's global generators (then restores them)."""
+
+    def __enter__(self):
+        self.numpy, self.python = np.random.get_state(), random.getstate()
+        self.used = False
+        return self
+
+    def __exit__(self, *exc):
+        now = np.random.get_state()
+        self.used = (not np.array_equal(now[1], self.numpy[1]) or now[2] != self.numpy[2]
+                     or random.getstate() != self.python)
+        np.random.set_state(self.numpy)
+        random.setstate(self.python)
+        return False
+
+
+class Coin(np.float64):
+    """A draw of rng.random() that logs each comparison: ("coin", value, threshold, op, result)."""
+
+    log: list
+
+    def _logged(self, op, other, result):
+        if np.ndim(other) == 0:  # compared with one number (not an array)
+            self.log.append(("coin", float(self), float(other), op, bool(result)))
+        return result
+
+    # Comparisons written the other way round (epsilon > u) arrive here reflected.
+    def __lt__(self, other):
+        return self._logged("<", other, np.float64.__lt__(self, other))
+
+    def __le__(self, other):
+        return self._logged("<", other, np.float64.__le__(self, other))
+
+    def __gt__(self, other):
+        return self._logged(">", other, np.float64.__gt__(self, other))
+
+    def __ge__(self, other):
+        return self._logged(">", other, np.float64.__ge__(self, other))
+
+    def __mul__(self, other):
+        # int(rng.random() * n_actions) is a draw from range(n_actions): log it as one.
+        if (isinstance(other, (int, np.integer)) and not isinstance(other, (bool, np.bool_))
+                and other >= 1):
+            self.log.append(("draw", range(int(other)), math.floor(float(self) * int(other))))
+        return np.float64.__mul__(self, other)
+
+    __rmul__ = __mul__
+
+
+class CoinArray(np.ndarray):
+    """rng.random(1): one draw in an array, whose element is a Coin."""
+
+    log: list
+
+    def __getitem__(self, index):
+        value = np.ndarray.__getitem__(self, index)
+        if np.ndim(value) == 0:
+            coin = Coin(value)
+            coin.log = self.log
+            return coin
+        return value
+
+    def item(self, *args: int) -> float:
+        return self[(0,) * self.ndim] if not args else super().item(*args)
+
+
+class ProbeRng(np.random.Generator):
+    """A numpy Generator that logs coins and action draws; draws the same numbers as default_rng(seed)."""
+
+    def __init__(self, seed: int | Sequence[int], log: _Log | None = None,
+                 max_draws_between_steps: int = 10_000):
+        super().__init__(np.random.PCG64(seed))
+        self.log = [] if log is None else log
+        self.max_draws, self.draws = max_draws_between_steps, 0
+        self.inside = 0  # > 0 while a method's own calls (choice calls integers) must not log
+
+    def _count(self):
+        self.draws += 1
+        if self.draws > self.max_draws:
+            halt(f"your code drew {self.max_draws:,} random numbers without calling env.step: "
+                 "does the step loop call env.step(action)?")
+
+    def _coin(self, value):
+        self._count()
+        coin = Coin(value)
+        coin.log = self.log
+        return coin
+
+    def random(self, size: _Size = None, dtype: npt.DTypeLike = np.float64,
+               out: np.ndarray | None = None) -> float | np.ndarray:
+        value = super().random(size, dtype, out)
+        if self.inside:
+            return value
+        if out is None and size is None:
+            return self._coin(value)
+        if out is None and np.size(value) == 1:  # rng.random(1)[0]
+            self._count()
+            value = value.view(CoinArray)
+            value.log = self.log
+        return value
+
+    def uniform(self, low: float = 0.0, high: float = 1.0, size: _Size = None) -> float | np.ndarray:
+        value = super().uniform(low, high, size)
+        return self._coin(value) if size is None and (low, high) == (0.0, 1.0) else value
+
+    def binomial(self, n: int, p: float, size: _Size = None) -> int | np.ndarray:
+        value = super().binomial(n, p, size)
+        if size is None and n == 1:  # a coin that is 1 with probability p
+            self._count()
+            self.log.append(("coin", 0.0, float(p), "bin", bool(value)))
+        return value
+
+    def _drew(self, options, value):
+        self._count()
+        self.log.append(("draw", options, int(value)))
+
+    def integers(self, low: int, high: int | None = None, size: _Size = None,
+                 dtype: npt.DTypeLike = np.int64, endpoint: bool = False) -> int | np.ndarray:
+        value = super().integers(low, high, size, dtype, endpoint)
+        if not self.inside and (size is None or np.size(value) == 1):  # also rng.integers(n, size=1)[0]
+            low, high = (0, low) if high is None else (low, high)
+            self._drew(range(int(low), int(high) + endpoint),
+                       value if size is None else np.ravel(value)[0])
+        return value
+
+    def choice(self, a: int | npt.ArrayLike, size: _Size = None, replace: bool = True,
+               p: npt.ArrayLike | None = None, axis: int = 0, shuffle: bool = True) -> Any:
+        self.inside += 1
+        try:
+            value = super().choice(a, size, replace, p, axis, shuffle)
+        finally:
+            self.inside -= 1
+        if p is not None and size is None and np.size(a) == 2:
+            # choice([True, False], p=[epsilon, 1 - epsilon]): a coin, true with that probability
+            options = list(range(int(a))) if np.ndim(a) == 0 else list(np.ravel(a))
+            truthy = sum(float(w) for o, w in zip(options, np.ravel(p)) if bool(o))
+            self._count()
+            self.log.append(("coin", 0.0, truthy, "bin", bool(value)))
+            return value
+        if (size is None or np.size(value) == 1) and np.ndim(a) <= 1:
+            options = range(int(a)) if np.ndim(a) == 0 else tuple(np.asarray(a).ravel().tolist())
+            self._drew(options, value if size is None else np.ravel(value)[0])
+        return value
+
+
+    def permutation(self, x: int | npt.ArrayLike, axis: int = 0) -> np.ndarray:
+        self.inside += 1
+        try:
+            value = super().permutation(x, axis)
+        finally:
+            self.inside -= 1
+        if isinstance(x, (int, np.integer)) and int(x) > 0:  # rng.permutation(n)[0]
+            self._drew(range(int(x)), value[0])
+        return value
+
+
+class _WatchedSpace(gym.spaces.Discrete):
+    """The action space the learner sees: sample() works, and is logged."""
+
+    def __init__(self, n, log):
+        super().__init__(n)
+        self.log = log
+
+    def sample(self, *args, **kwargs):
+        self.log.append(("sample",))
+        return super().sample(*args, **kwargs)
+
+
+@dataclass
+class Episode:
+    """One reset and the steps after it."""
+
+    seed: object
+    start: int
+    steps: list = field(default_factory=list)
+    """(state, action, reward, new_state, terminated, truncated) of each step."""
+    ended: str = ""
+    """"terminated" or "truncated" once the env said so."""
+    after_end: int = 0
+    """Steps taken after the episode had ended."""
+
+
+NO_CAP = ("an episode ran past max_steps={max_steps} without ending: cap the step loop, "
+          "for step in range(max_steps), as {world} may never end on its own")
+NO_BREAK = ("you kept calling env.step after the episode had ended ({ended}): break out of the "
+            "step loop when terminated or truncated")
+NO_BREAK_TRUNCATED = ("you kept calling env.step after the episode was truncated: break when "
+                      "terminated *or* truncated (your loop stops only when terminated)")
+OFF_BY_ONE = ("episode {episode} took {steps} steps, one more than max_steps={max_steps}: the "
+              "step loop is off by one; for step in range(max_steps) takes max_steps steps")
+ONE_RESET = ("env.reset() was called once for {episodes} episodes: reset at the start of every "
+             "episode, inside the episode loop")
+TOO_MANY_RESETS = ("env.reset() was called more than once per episode ({episodes} episodes): "
+                   "reset once, at the start of each episode, not inside the step loop")
+
+
+class WatchedEnv(gym.Wrapper):
+    """Logs resets and steps, and stops a loop that runs past max_steps, an episode's end or n_episodes."""
+
+    def __init__(self, env: gym.Env, max_steps: int, n_episodes: int, seed: int,
+                 log: _Log | None = None, rng: ProbeRng | None = None):
+        super().__init__(env)
+        env.reset(seed=seed)  # fixes the env's random stream whatever seeds the learner passes
+        self.log = [] if log is None else log
+        self.rng = rng
+        self.max_steps, self.n_episodes = max_steps, n_episodes
+        self.action_space = _WatchedSpace(env.action_space.n, self.log)
+        self.action_space.seed(seed)
+        self.world = env.spec.id if env.spec else "this world"
+        self.episodes: list[Episode] = []
+        self.steps = 0
+        self.stopped = ""
+        """Why the loop was stopped, kept in case the learner's code swallowed the Stop."""
+
+    def _stop(self, message: str) -> NoReturn:
+        self.stopped = self.stopped or message
+        halt(self.stopped)
+
+    def reset(self, *, seed: int | None = None,
+              options: dict[str, Any] | None = None) -> tuple[int, dict[str, Any]]:
+        if self.stopped:
+            self._stop(self.stopped)
+        if self.episodes and self.episodes[-1].after_end and self.no_break():
+            self._stop(self.no_break())
+        if len(self.episodes) >= self.n_episodes:
+            self._stop(TOO_MANY_RESETS.format(episodes=self.n_episodes))
+        state, info = self.env.reset(seed=seed, options=options)
+        self.episodes.append(Episode(seed, int(state)))
+        self.log.append(("reset", len(self.episodes) - 1))
+        return state, info
+
+    def no_break(self, final: bool = False) -> str:
+        """What the loop's missing break is, once the steps taken tell it (final: tell it now)."""
+        ends = {(e.ended, bool(e.after_end)) for e in self.episodes}
+        if ("terminated", True) in ends or (final and ("truncated", True) in ends
+                                            and ("terminated", False) not in ends):
+            ended = "terminated" if ("terminated", True) in ends else "truncated"
+            return NO_BREAK.format(ended=ended)
+        if ("truncated", True) in ends and ("terminated", False) in ends:
+            return NO_BREAK_TRUNCATED
+        return ""
+
+    def step(self, action: int | np.integer
+             ) -> tuple[int, SupportsFloat, bool, bool, dict[str, Any]]:
+        if self.stopped:
+            self._stop(self.stopped)
+        if not self.episodes:
+            self._stop("call env.reset() before the first env.step")
+        if not isinstance(action, (int, np.integer)) or not 0 <= action < self.action_space.n:
+            hint = (" (np.argmax(Qtable) gives a flat index into the whole table: the best "
+                    "action of a state is np.argmax(Qtable[state]))"
+                    if isinstance(action, (int, np.integer)) and action > 0 else
+                    " (np.max gives the best value; np.argmax the best action)"
+                    if isinstance(action, (float, np.floating)) else "")
+            self._stop(f"env.step got the action {action!r}; the actions are the whole numbers "
+                       f"0 to {self.action_space.n - 1}{hint}")
+        episode = self.episodes[-1]
+        if len(episode.steps) >= self.max_steps:
+            # One step past max_steps is let through: range(max_steps + 1) is told as off by one.
+            if not episode.ended:
+                if len(episode.steps) > self.max_steps:
+                    self._stop(NO_CAP.format(max_steps=self.max_steps, world=self.world))
+            elif self.steps >= self.n_episodes * self.max_steps:
+                self._stop(NO_BREAK.format(ended=episode.ended) + ", and reset at the start of "
+                           "every episode")
+        state = episode.steps[-1][3] if episode.steps else episode.start
+        new_state, reward, terminated, truncated, info = self.env.step(int(action))
+        if episode.ended:
+            episode.after_end += 1
+        elif terminated or truncated:
+            episode.ended = "terminated" if terminated else "truncated"
+        episode.steps.append((state, int(action), float(reward), int(new_state), bool(terminated),
+                              bool(truncated)))
+        self.log.append(("step", len(self.episodes) - 1, len(episode.steps) - 1))
+        self.steps += 1
+        if self.rng is not None:
+            self.rng.draws = 0
+        return new_state, reward, terminated, truncated, info
+
+
+@dataclass
+class Decision:
+    """How one action was chosen: the coins flipped and the numbers drawn since the step before."""
+
+    action: object
+    """What the code chose: an action, or whatever a wrong answer returned."""
+    coins: list
+    """(value, threshold, op, result) of each coin, in order."""
+    draws: list
+    """(options, value, came after the last coin) of each draw; options is a range or a tuple."""
+
+    def drawn(self, action: object) -> bool:
+        """True if a draw produced this action."""
+        return any(value == action for _, value, _ in self.draws)
+
+    @classmethod
+    def from_log(cls, events: Sequence[tuple[Any, ...]], action: object) -> Decision:
+        """The Decision that chose action, from the coins and draws logged while choosing it."""
+        coins = [e[1:] for e in events if e[0] == "coin"]
+        last_coin = max((i for i, e in enumerate(events) if e[0] == "coin"), default=len(events))
+        draws = [(e[1], e[2], i > last_coin) for i, e in enumerate(events) if e[0] == "draw"]
+        return cls(action, coins, draws)
+
+
+def decisions(log: _Log, episodes: Sequence[Episode]) -> dict[tuple[int, int], Decision]:
+    """{(episode, step): Decision} from a log: what happened between one step and the next.
+
+    A choice made after the last step of an episode is never used, so a reset drops it.
+    """
+    out, since = {}, 0
+    for i, event in enumerate(log):
+        if event[0] == "step":
+            e, t = event[1], event[2]
+            out[e, t] = Decision.from_log(log[since:i], episodes[e].steps[t][1])
+        if event[0] in ("step", "reset"):
+            since = i + 1
+    return out
+
+
+def explored(d: Decision, greedy: Collection[int], n_actions: int) -> bool | None:
+    """True/False when the action surely was/was not a random one; None when it cannot be told.
+
+    greedy: the actions with the highest value in the state the action was chosen for. A draw
+    among greedy actions only (not all actions) breaks a tie: it is not exploring.
+    """
+    a = d.action
+    if len(greedy) >= n_actions and d.draws:
+        return None  # every action is greedy: a draw may be exploring or breaking the tie
+    d = without_ties(d, greedy, n_actions)
+    if any(after and value == a for _, value, after in d.draws):
+        return True
+    if d.draws and not d.coins:  # drew without a coin: a random action every time
+        return True if d.draws[-1][1] == a else (False if a in greedy else None)
+    drawn_first = any(value == a for _, value, _ in d.draws)
+    if a not in greedy:
+        return True if drawn_first else None
+    return None if drawn_first else False
+
+
+def without_ties(d: Decision, greedy: Collection[int], n_actions: int) -> Decision:
+    """d without its draws among some of the greedy actions (random tie-breaking)."""
+    def tie(options):
+        return set(options) <= set(greedy) and len(set(options)) < n_actions
+    return Decision(d.action, d.coins, [x for x in d.draws if not tie(x[0])])
+
+
+def explore_probabilities(ds: Sequence[Decision], labels: Sequence[bool | None]
+                          ) -> tuple[list[float | None], int]:
+    """Per decision, the probability its code gave to exploring, read off its last coin (or None).
+
+    Code may explore when its comparison is true (rng.random() < epsilon) or when it is false
+    (rng.random() > epsilon: exploit); the direction is the one that agrees with the decisions
+    whose outcome is known. Also returns how many of those disagree with it (0 for sound code).
+    """
+    wrong = {True: 0, False: 0}
+    for d, label in zip(ds, labels):
+        if label is not None and d.coins:
+            result = d.coins[-1][3]
+            wrong[True] += label != result
+            wrong[False] += label == result
+    when_true = wrong[True] <= wrong[False]
+    probabilities = []
+    for d, label in zip(ds, labels):
+        if not d.coins:
+            probabilities.append(None if label is None else float(label))
+            continue
+        _, threshold, op, _ = d.coins[-1]
+        p_true = min(max(threshold, 0.0), 1.0)
+        p_true = 1 - p_true if op == ">" else p_true
+        probabilities.append(p_true if when_true else 1 - p_true)
+    return probabilities, wrong[when_true]

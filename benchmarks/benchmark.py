@@ -15,7 +15,7 @@ import numpy as np
 from gymnasium.wrappers import RecordEpisodeStatistics
 
 from qlearn_helpers import Config, make_env, train
-from qlearn_helpers.course import many_runs as batched
+from qlearn_helpers.course import many_runs
 from qlearn_helpers.course.experiments import BOOK_CLIFF, compare_algorithms, left_share, maximization_bias
 from qlearn_helpers.course.many_runs import FEW_RUNS, train_many
 from qlearn_helpers.course.oracle import value_iteration
@@ -67,7 +67,7 @@ def bench_train(config, repeats):
     base_rate, ours_rate = base_steps / base_t, ours_steps / ours_t
     return base_rate, [
         ("article loop (env.step, np.argmax, list of TD errors)", base_steps, base_t, base_rate),
-        ("train() (env.step through RecordEpisodeStatistics)", ours_steps, ours_t, ours_rate),
+        ("train() (env.step through TimeLimit)", ours_steps, ours_t, ours_rate),
     ]
 
 
@@ -100,10 +100,10 @@ def bench_crossover(config, repeats, sizes=(4, 16, 20, 24, 28, 32, 64)):
         for n_runs in sizes:
             times = []
             for few in (10**9, 0):  # force one path, then the other
-                batched.FEW_RUNS = few
+                many_runs.FEW_RUNS = few
                 times.append(cpu_best_of(repeats, lambda n=n_runs, a=algorithm: train_many(
                     config.env_id, config, n, algorithm=a, seed=0)))
-            batched.FEW_RUNS = FEW_RUNS
+            many_runs.FEW_RUNS = FEW_RUNS
             print(f"{'':18} {n_runs:>5} {times[0]:>11.3f} {times[1]:>9.3f} {times[1] / times[0]:>22.2f}")
             if crossover is None and times[1] < times[0]:
                 crossover = n_runs
@@ -125,6 +125,24 @@ def bench_figure_6_5(repeats):
             print(f"  {alg + ', ties ' + ties:42}{row}")
     peak = shares["random"]["q_learning"]
     print(f"  q_learning (random ties) peaks at {peak.max():.3f} in episode {peak.argmax() + 1}")
+
+
+def memory_figures(config):
+    """Peak memory train() asks for while it trains, per step and per episode (tracemalloc)."""
+    import tracemalloc
+
+    env = make_env(config.env_id)
+    train(env, config.replace(n_training_episodes=5), progress=False)  # imports and caches first
+    tracemalloc.start()
+    try:
+        result = train(env, config, progress=False)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    steps, episodes = len(result.training_error), len(result.episode_returns)
+    print(f"{'memory: train() peak while training':58} {peak:>11,} bytes for {steps:,} steps and "
+          f"{episodes:,} episodes: {peak / steps:.1f} bytes a step (8 for its TD error; a list of "
+          "Python floats would take 32 and more)")
 
 
 def print_table(rows, base_rate):
@@ -157,6 +175,7 @@ def main():
     print_table(rows, base_rate)
     print()
     print_timings(args.repeats)
+    memory_figures(config)
     print()
     bench_figure_6_5(args.repeats)
     print()

@@ -1,6 +1,7 @@
 """Test-wide safety: W&B stays offline and any stray request to its servers fails at once."""
 
 import os
+import tempfile
 
 import pytest
 
@@ -10,6 +11,8 @@ os.environ["WANDB_BASE_URL"] = "http://127.0.0.1:9"  # nothing listens on the di
 os.environ.pop("WANDB_API_KEY", None)
 os.environ.setdefault("MPLBACKEND", "Agg")
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+# Checkers record passes in a progress file: the tests' own, never the working tree's.
+os.environ["QLEARN_PROGRESS"] = os.path.join(tempfile.mkdtemp(prefix="qlearn-progress-"), "progress.json")
 
 
 @pytest.fixture(autouse=True)

@@ -21,6 +21,7 @@ import argparse
 import hashlib
 import re
 import sys
+import tempfile
 from pathlib import Path
 
 import jupytext
@@ -215,6 +216,8 @@ def build(run=True, only=""):
     import os
 
     os.environ.setdefault("WANDB_MODE", "offline")  # building never needs an account
+    # The committed outputs show a fresh learner's progress, never the builder's own file.
+    os.environ["QLEARN_PROGRESS"] = str(Path(tempfile.mkdtemp(prefix="qlearn-build-")) / "progress.json")
     for rel in sources():
         if only not in rel.name:
             continue

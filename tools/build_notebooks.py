@@ -12,15 +12,18 @@
    (`# YOUR CODE HERE` / `raise NotImplementedError()`), every `### BEGIN HIDDEN TESTS` ...
    `### END HIDDEN TESTS` region is dropped, outputs are cleared (tools/nbgrader_course.py
    builds the graded course from the same solutions).
-4. Refresh the chapter table of README.md (titles, goals and Colab links).
+4. Refresh the chapter table of README.md (titles, goals, the time each chapter takes and Colab
+   links).
 """
 
 from __future__ import annotations
 
 import argparse
 import hashlib
+import math
 import re
 import sys
+from datetime import datetime
 from pathlib import Path
 
 import jupytext
@@ -176,9 +179,57 @@ def exercise_of(lesson):
     return found[0] if found else None
 
 
+WORDS_PER_MINUTE = 200
+"""Reading speed behind the chapter times. Brysbaert (2019, Journal of Memory and Language 109,
+104047) puts silent reading of English non-fiction at about 238 words a minute; text with code and
+formulas reads slower, so the course counts 200."""
+
+
+def chapter_time(ipynb):
+    """(reading minutes, running seconds or None) of a notebook, measured as the first page explains."""
+    nb = nbformat.read(ipynb, as_version=4)
+    text = "\n".join(c.source for c in nb.cells if c.cell_type == "markdown")
+    text = re.sub(r"<!--.*?-->|<[^>]+>", " ", text, flags=re.S)  # HTML is not read
+    text = re.sub(r"\]\([^)]*\)", "] ", text)  # a link's words are read, its address is not
+    words = sum(1 for token in text.split() if re.search(r"[^\W_]", token))
+    reading = max(1, round(words / WORDS_PER_MINUTE))
+    # nbclient stamps each cell it executes (record_timing): the kernel's clock when the cell started
+    # and when its reply was sent. The sum is the time the code took the last time this tool ran it;
+    # a cell without stamps (not executed, or kept by --no-run) leaves the time unmeasured.
+    seconds = 0.0
+    for cell in (c for c in nb.cells if c.cell_type == "code"):
+        stamps = cell.metadata.get("execution", {})
+        if "iopub.execute_input" not in stamps or "shell.execute_reply" not in stamps:
+            return reading, None
+        start, end = (datetime.fromisoformat(stamps[key].replace("Z", "+00:00"))
+                      for key in ("iopub.execute_input", "shell.execute_reply"))
+        seconds += (end - start).total_seconds()
+    return reading, seconds
+
+
+def time_text(reading, running):
+    """A chapter time as the README and the first page print it, e.g. "9 min reading, 20 s running"."""
+    if running is None:
+        run = "running not measured"
+    elif running < 5:
+        run = "under 5 s running"
+    elif running <= 55:  # running times vary by a few seconds from run to run: rounded up to 5 s
+        run = f"{5 * math.ceil(running / 5)} s running"
+    else:
+        run = f"{math.ceil(running / 60)} min running"
+    return f"{reading} min reading, {run}"
+
+
+def exercise_time(exercise):
+    """Reading time of an exercise and running time of its worked solution (solutions/, same name)."""
+    reading, _ = chapter_time(exercise)
+    solution = ROOT / "solutions" / Path(exercise).name
+    return reading, chapter_time(solution)[1] if solution.exists() else None
+
+
 def chapter_table():
-    """The README's chapter list: title, goals, and Colab links to lesson and exercise."""
-    rows = ["| chapter | what it teaches | open in Colab |", "|---|---|---|"]
+    """The README's chapter list: title, goals, time to read and run, and Colab links."""
+    rows = ["| chapter | what it teaches | time | open in Colab |", "|---|---|---|---|"]
     for lesson in lessons():
         nb = jupytext.read(lesson)
         text = next(c.source for c in nb.cells
@@ -186,11 +237,13 @@ def chapter_table():
         title = text.splitlines()[0].lstrip("# ").strip()
         teaches = " ".join(goals(text)).replace("|", "\\|")
         links = [f"lesson {badge(lesson.relative_to(ROOT).with_suffix('.ipynb'))}"]
+        times = [f"lesson {time_text(*chapter_time(lesson.with_suffix('.ipynb')))}"]
         exercise = exercise_of(lesson)
         if exercise is not None:
             links.append(f"exercise {badge(exercise.relative_to(ROOT))}")
+            times.append(f"exercise {time_text(*exercise_time(exercise))}")
         rows.append(f"| [{title}](notebooks/{lesson.stem}.ipynb) | {teaches} | "
-                    f"{'<br>'.join(links)} |")
+                    f"{'<br>'.join(times)} | {'<br>'.join(links)} |")
     return "\n".join(rows)
 
 

@@ -19,6 +19,7 @@ PYTEST := $(PY) -m pytest -n 2 --dist loadfile  # two workers; a file (a noteboo
 
 test: $(STAMP)  ## every test: unit, CLI faults, nbval, nbgrader, Binder, JupyterLab and the site in Chromium
 	$(PYTEST)
+	$(PY) tools/tested_with.py  # only once every test passed: the versions they ran with
 
 quick: $(STAMP)  ## the everyday loop (a few minutes): unit tests and nbval, no browser or slow tools
 	$(PYTEST) -m "not browser and not slow"
@@ -44,7 +45,7 @@ screenshots: $(STAMP)  ## run the browser tests and keep their screenshots for t
 nbgrader: $(STAMP)  ## an nbgrader course directory from solutions/ (build/nbgrader; docs/instructors.md)
 	$(PY) tools/nbgrader_course.py --out $(or $(COURSE),build/nbgrader)
 
-site: $(STAMP)  ## the course as a static website from the committed outputs (build/site)
+site: $(STAMP)  ## the course as a static website from the committed outputs (build/site; replaced whole)
 	$(PY) tools/build_site.py --out build/site
 
 clean:

@@ -96,7 +96,7 @@ def start_links():
     binder = f"https://mybinder.org/v2/gh/{build.REPO}/{build.BRANCH}?urlpath=lab/tree/{first.as_posix()}"
     return f"""\
 - **In Colab**, nothing to install: [open chapter 1 in Colab]({build.colab_url(first)}). The
-  notebook's first cell installs the course's helpers, in a few seconds.
+  notebook's first cell installs the course's helpers before anything else runs.
 - **In Binder**, nothing to install and no account: [open chapter 1 in Binder]({binder}). The
   first start builds the course's environment, which can take a few minutes.
 - **On your own machine**, with the same versions Binder installs:
@@ -187,7 +187,8 @@ def owned(out):
         raise Refused(f"{out} is not a folder; --out names the folder the site is built into")
     if out.is_dir() and any(out.iterdir()) and not (out / MARKER).is_file():
         raise Refused(f"{out} holds files this tool did not make (it has no {MARKER}); nothing was "
-                      "changed: choose a new or empty folder for --out")
+                      "changed: choose a new or empty folder for --out, or delete this one yourself "
+                      "if it only holds a site built before the marker existed")
 
 
 def check_out(arg):

@@ -195,13 +195,17 @@ def test_every_executed_lesson_and_solution_has_a_measured_running_time():
 
 def test_the_first_page_lists_every_chapter_with_its_time_and_exercise():
     text = build_site.chapter_list()
+    minutes = 0
     for lesson in build.lessons():
         ipynb = lesson.with_suffix(".ipynb")
         assert f"](notebooks/{ipynb.name})**: {build.time_text(*build.chapter_time(ipynb))}." in text
+        minutes += build.chapter_time(ipynb)[0]
         exercise = build.exercise_of(lesson)
         if exercise is not None:
             assert f"](exercises/{exercise.name}): {build.time_text(*build.exercise_time(exercise))}." in text
-    assert re.search(r"In all: \d+ h \d+ min of reading and about \d+ min of running\.", text)
+            minutes += build.exercise_time(exercise)[0]
+    total = re.search(r"In all: (?:(\d+) h )?(\d+) min of reading and about \d+ min of running\.", text)
+    assert total and 60 * int(total.group(1) or 0) + int(total.group(2)) == minutes
 
 
 # --- The version stamp ---------------------------------------------------------------------------

@@ -85,7 +85,8 @@ def chapter_list():
                          f"{build.time_text(*times[-1])}.")
     reading = round(sum(read for read, _ in times))
     running = sum(run or 0 for _, run in times)
-    items.append(f"\nIn all: {reading // 60} h {reading % 60} min of reading and about "
+    hours = f"{reading // 60} h " if reading >= 60 else ""
+    items.append(f"\nIn all: {hours}{reading % 60} min of reading and about "
                  f"{max(1, round(running / 60))} min of running.")
     return "\n".join(items) + "\n"
 

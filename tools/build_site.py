@@ -232,7 +232,7 @@ def swap_in(new, out):
 
 
 def build_site(out):
-    """Check out, stage and build into a temporary sibling, then swap it in; return out."""
+    """Check --out, stage and build in a temporary sibling folder, then swap it in; return --out."""
     out = check_out(out)
     try:
         work = Path(tempfile.mkdtemp(prefix=f".{out.name}-building-", dir=out.parent))
@@ -253,6 +253,7 @@ def build_site(out):
 
 
 def main(argv=None):
+    """The command: build, or say in one line why not (exit status 2 for an --out refused)."""
     parser = argparse.ArgumentParser(description="Build the course's website (see the docstring).")
     parser.add_argument("--out", default=str(ROOT / "build" / "site"),
                         help="a new or empty folder, or one this tool built (default: build/site)")

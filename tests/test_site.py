@@ -66,7 +66,7 @@ INSPECT = """() => {
   return {
     links: [...document.querySelectorAll('a[href]')].map(a => a.href),
     images: [...document.images].map(i => ({src: i.currentSrc || i.src, ok: i.complete && i.naturalWidth > 0,
-                                            inArticle: article.contains(i)})),
+                                            inArticle: article.contains(i), alt: i.alt || ""})),
     ids: [...document.querySelectorAll('[id], a[name]')].map(e => e.id || e.getAttribute('name')),
     math: [...article.querySelectorAll('.math')].map(m => ({tex: m.textContent.slice(0, 80),
                                                             rendered: !!m.querySelector('mjx-container')})),
@@ -240,6 +240,10 @@ def test_every_figure_and_gif_of_the_notebook_is_on_its_page(crawl, rel):
              if i["inArticle"] and "/_images/" in i["src"]]
     assert len(shown) == len(kinds)
     assert sum(s.endswith(".gif") for s in shown) == kinds.count("image/gif")
+    if rel.parts[0] == "notebooks":  # a lesson's pictures say what they show (its `# Figure:` lines)
+        alts = [i["alt"] for i in crawl["pages"][url_of(crawl, rel)]["images"]
+                if i["inArticle"] and "/_images/" in i["src"]]
+        assert all(len(a.split()) >= 5 for a in alts), alts
 
 
 def test_a_widget_is_a_note_on_the_page_not_its_text_repr(crawl):

@@ -148,6 +148,16 @@ def relink(markdown, rel, staged, stage):
     return LINK.sub(fix, markdown)
 
 
+FIGURE_NOTE = "# Figure:"
+"""How a code cell that draws a picture starts: the rest of that line is the picture's alt text."""
+
+
+def figure_alt(cell):
+    """The alt text a code cell gives its pictures (its `# Figure: ...` first line), or None."""
+    first = cell.source.split("\n", 1)[0] if cell.cell_type == "code" else ""
+    return first[len(FIGURE_NOTE):].strip() or None if first.startswith(FIGURE_NOTE) else None
+
+
 def page(rel, staged, stage):
     """The notebook at rel as the site shows it."""
     nb = nbformat.read(ROOT / rel, as_version=4)
@@ -158,6 +168,9 @@ def page(rel, staged, stage):
     for cell in nb.cells:
         if cell.cell_type == "markdown":
             cell.source = relink(cell.source, rel, staged, stage)
+        alt = figure_alt(cell)
+        if alt:  # myst-nb gives the cell's pictures this alt text
+            cell.metadata.setdefault("mystnb", {}).setdefault("image", {})["alt"] = alt
         for output in cell.get("outputs", []):
             if WIDGET in output.get("data", {}):
                 output.data = {"text/markdown": WIDGET_NOTE}

@@ -21,6 +21,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tools"))
+from build_site import FIGURE_NOTE  # noqa: E402, F401  (how a picture's cell names its alt text)
 
 MAX_MEAN_WORDS = 16
 """Course-wide: at most this many words a sentence on average."""
@@ -35,8 +37,6 @@ MIN_PICTURES_PER_1000_WORDS = 4
 MIN_CHOICES = 4
 MAX_LONGEST_RIGHT_SHARE = 0.30
 """Course-wide: the right choice is the strictly longest in at most this share of questions."""
-FIGURE_NOTE = "# Figure:"
-"""How a code cell that draws a picture starts: the rest of the line is its alt text on the site."""
 
 
 def chapters() -> list[Path]:

@@ -15,7 +15,7 @@ $(STAMP): requirements.txt requirements-dev.txt pyproject.toml
 run: $(STAMP)  ## train, evaluate, write plots/GIF/Q-table/JSON and an offline W&B run
 	$(PY) -m qlearn_helpers train $(ARGS)
 
-PYTEST := $(PY) -m pytest -n 2 --dist loadfile  # two workers; a file (a notebook) stays on one
+PYTEST := $(PY) -m pytest -n 2 --dist loadgroup  # two workers; a file (a notebook) stays on one (conftest.py)
 
 test: $(STAMP)  ## every test: unit, CLI faults, nbval, nbgrader, Binder, JupyterLab and the site in Chromium
 	$(PYTEST)

@@ -77,7 +77,21 @@ def pytest_configure(config):
     config.addinivalue_line("markers", "notebooks: runs whole notebooks (nbval runs the lessons too)")
 
 
+BROWSER_GROUPS = 2
+"""The JupyterLab runs are shared between this many xdist workers, each with its own Lab server."""
+
+
 def pytest_collection_modifyitems(items):
+    """Markers by file (see SLOW_FILES), and xdist groups: each file's tests stay on one worker
+    (a notebook's cells run in order in one kernel), except the JupyterLab runs of the notebooks,
+    which are shared out so that no worker waits for the slowest file alone."""
+    notebooks_in_lab = 0
+    for item in items:
+        group = item.path.name
+        if item.path.name == "test_browser.py" and "[" in item.name:
+            group = f"test_browser.py-{notebooks_in_lab % BROWSER_GROUPS}"
+            notebooks_in_lab += 1
+        item.add_marker(pytest.mark.xdist_group(group))
     for item in items:
         slow_test = getattr(item, "originalname", None) in SLOW_TESTS  # nbval's cells have no name
         marker = SLOW_FILES.get(item.path.name) or ("slow" if slow_test else None)

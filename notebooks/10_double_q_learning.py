@@ -18,19 +18,17 @@ if "google.colab" in sys.modules:
 # # Chapter 10 — Double Q-learning and maximization bias
 #
 # **In this chapter you will**
-# - See why the largest of several noisy estimates is too high on average, on numbers whose true values are all equal.
-# - Reproduce Sutton & Barto's Figure 6.5 over the book's 10,000 runs, and see which tie-breaking rule it needs.
-# - Measure Q-learning's bias directly: its learned best value of state B against the true -0.1.
+# - See why the largest of several noisy estimates is too high on average.
+# - Read Double Q-learning as a boxed algorithm: one table picks the next action, the other values it.
+# - Reproduce Sutton & Barto's Figure 6.5 over the book's 10,000 runs.
 # - Compare Double Q-learning with Q-learning on the cliff, where the double estimate errs low instead.
-# - Meet Double DQN, the same two-estimate idea with neural networks in place of tables.
+# - Meet Double DQN, the same idea with neural networks in place of tables.
 #
-# References: R. S. Sutton and A. G. Barto, *Reinforcement Learning: An Introduction*, 2nd
-# edition (2018), Section 6.7, Example 6.7 and Figure 6.5; H. van Hasselt, "Double
-# Q-learning", *Advances in Neural Information Processing Systems 23* (2010); H. van Hasselt,
-# A. Guez and D. Silver, "Deep Reinforcement Learning with Double Q-learning", *AAAI* (2016).
+# References: Sutton and Barto, *Reinforcement Learning: An Introduction*, 2nd ed. (2018),
+# section 6.7; van Hasselt, "Double Q-learning", *NeurIPS* (2010); van Hasselt, Guez and
+# Silver, "Deep Reinforcement Learning with Double Q-learning", *AAAI* (2016).
 
 # %%
-import inspect
 import time
 
 import matplotlib.pyplot as plt
@@ -40,72 +38,112 @@ from qlearn_helpers import make_env, transition_table
 from qlearn_helpers.course.experiments import (
     BOOK_CLIFF,
     BOOK_MAX_BIAS,
+    common_greedy_paths,
     compare_algorithms,
+    greedy_path,
     left_share,
+    loops,
     maximization_bias,
 )
-from qlearn_helpers.course.many_runs import evaluate_many, train_many
+from qlearn_helpers.course.many_runs import train_many
 from qlearn_helpers.course.oracle import value_iteration
-from qlearn_helpers.course.plots import plot_learning_curves
-from qlearn_helpers.tabular import double_q_learning_update
+from qlearn_helpers.course.plots import (
+    draw_maximization_bias_world,
+    plot_error_against_samples,
+    plot_learning_curves,
+    plot_max_of_estimates,
+    plot_paths,
+    plot_values_along,
+    plot_who_picks_who_values,
+)
 
 # %% [markdown]
 # ## The largest of ten noisy guesses
 #
-# Q-learning's target is $r + \gamma \max_{a'} Q(s', a')$: the **largest** of the next state's
-# estimates. Each estimate is an average of a few noisy rewards, so some come out too high and
-# some too low. The max picks the one that came out highest, so it is too high *on average*,
-# even when every estimate on its own is fair. This is
+# Q-learning's [TD target](glossary.ipynb#td-target) is $r + \gamma \max_{a'} Q(s', a')$.
+# It takes the **largest** of the next state's estimates. Each estimate averages a few noisy
+# rewards, so some come out too high and some too low. The max picks the highest. So it is too
+# high *on average*, even when each estimate on its own is fair. This is
 # [**maximization bias**](glossary.ipynb#maximization-bias).
 #
-# Ten actions, each truly worth -0.1, each estimated from a few rewards drawn with mean -0.1
-# and standard deviation 1 (the rewards of state B below). The max of the ten averages,
-# against the true best value, -0.1:
+# Take ten actions, each truly worth -0.1. Each estimate averages $n$ rewards of mean -0.1 and
+# standard deviation 1. (Such an average has standard deviation $1/\sqrt{n}$, so the cell
+# draws it directly.) We draw two independent sets of estimates. The **max** reads the first
+# set alone, as Q-learning does. The **double estimate** picks the best action in the first
+# set, then reads its value in the second.
 
 # %%
 # NBVAL_CHECK_OUTPUT
 rng = np.random.default_rng(0)
-trials, actions = 20_000, 10
-print("samples per action | mean of the max estimate | double estimate | true best value")
-for samples in (1, 5, 20, 100):
-    rewards = rng.normal(-0.1, 1.0, size=(trials, actions, 2 * samples))
-    first, second = rewards[:, :, :samples].mean(axis=2), rewards[:, :, samples:].mean(axis=2)
+trials, actions, true_value = 20_000, 10, -0.1
+sizes, errors = [1, 10, 100, 1_000, 10_000], {"the max": [], "the double estimate": []}
+print("rewards per estimate | mean of the max (error) | double estimate (error)")
+for samples in sizes:
+    first, second = rng.normal(true_value, 1 / np.sqrt(samples), size=(2, trials, actions))
     single = first.max(axis=1)  # pick the best-looking action and report its own estimate
-    double = second[np.arange(trials), first.argmax(axis=1)]  # pick with one half, value with the other
-    print(f"{samples:18} | {single.mean():24.3f} | {double.mean():15.3f} | {-0.1:15}")
+    double = second[np.arange(trials), first.argmax(axis=1)]  # pick with one set, value with the other
+    errors["the max"].append(single.mean() - true_value)
+    errors["the double estimate"].append(double.mean() - true_value)
+    print(f"{samples:20,} | {single.mean():8.3f} ({single.mean() - true_value:+.3f}) "
+          f"      | {double.mean():8.3f} ({double.mean() - true_value:+.3f})")
+    if samples == 1:
+        one_reward = first, second  # kept for the pictures below
+
+# %%
+# Figure: Histograms over 20,000 trials of ten estimates made from one reward each: one estimate and the double estimate are centred on the true -0.1, the max of the ten on +1.44.
+fig, ax = plt.subplots(figsize=(9, 4.5), layout="constrained")
+plot_max_of_estimates(ax, *one_reward, true_value)
+plt.show()
 
 # %% [markdown]
-# > **Theory: maximization bias, and the double estimator** (Sutton & Barto, 2018, §6.7; van
+# With one reward per estimate, the max says +1.44 for actions worth -0.1. The error shrinks
+# as each estimate averages more rewards: 0.154 with 100 rewards, 0.015 with 10,000.
+
+# %%
+# Figure: Log-log plot of the error of the max against the rewards each estimate averages, from 1.54 at one reward to 0.015 at 10,000, on a line falling as one over the square root; the double estimate's error stays below the sampling noise.
+fig, ax = plt.subplots(figsize=(8, 4), layout="constrained")
+plot_error_against_samples(ax, sizes, errors, noise=[1 / np.sqrt(trials * n) for n in sizes])
+plt.show()
+
+# %% [markdown]
+# So a hundred times more rewards make the error ten times smaller. It reaches 0 only in the
+# limit of endless rewards. The double estimate's error stays below the sampling noise (the
+# dotted line) at every size: it is right, as far as 20,000 trials can tell.
+#
+# > **Theory: maximization bias and the double estimator** (Sutton & Barto, 2018, §6.7; van
 # > Hasselt, 2010)
 # >
-# > For estimates $X_1, \dots, X_n$ of values $\mu_1, \dots, \mu_n$, each unbiased
-# > ($\mathbb{E}[X_i] = \mu_i$),
+# > Take estimates $X_1, \dots, X_n$ of values $\mu_1, \dots, \mu_n$. Each is *unbiased*:
+# > its average over many draws, $\mathbb{E}[X_i]$, is the true $\mu_i$. Then
 # >
-# > $$\mathbb{E}\big[\max_i X_i\big] \;\ge\; \max_i \mathbb{E}[X_i] = \max_i \mu_i,$$
+# > $$\mathbb{E}\big[\max_i X_i\big] \;\ge\; \max_i \mu_i .$$
 # >
-# > because $\max_j X_j \ge X_i$ for every $i$, so $\mathbb{E}[\max_j X_j] \ge \mathbb{E}[X_i] =
-# > \mu_i$ for every $i$, the largest included. It is strictly larger as soon as the noise can
-# > change which estimate is largest. The **double estimator** keeps two independent
-# > sets of estimates, $X^A$ and $X^B$: it *picks* $a^* = \arg\max_i X^A_i$ and *values* it with
-# > the other set, $X^B_{a^*}$. Since $X^B$ knows nothing of the noise that made $a^*$ look best,
-# > $\mathbb{E}[X^B_{a^*}] = \mathbb{E}[\mu_{a^*}] \le \max_i \mu_i$: it never errs high on
-# > average, but it can err **low** when the actions differ.
+# > Why? $\max_j X_j \ge X_i$ for every $i$. So its average is at least $\mu_i$ for every
+# > $i$, the largest included. It is strictly larger when the noise can change which estimate
+# > is largest.
 # >
-# > *Intuition:* ask the same noisy judge to choose and to grade, and the grade flatters the
-# > choice. A second judge grades fairly.
+# > The **double estimator** keeps two independent sets, $X^A$ and $X^B$. It picks
+# > $a^* = \arg\max_i X^A_i$ and reports $X^B_{a^*}$. The noise in $X^B$ had no say in the
+# > pick. So on average it reports $\mu_{a^*}$, which is at most $\max_i \mu_i$. It never errs
+# > high on average. It can err **low** when the actions differ.
 # >
-# > The cell above shows both: with one reward per action the max says +1.44 for actions worth
-# > -0.1, and the error shrinks with more samples but does not vanish; the double estimate is
-# > -0.1 within sampling noise. Here all ten actions are equally good, so it cannot err low.
+# > *Intuition:* ask one noisy judge to pick and to grade, and the grade flatters the pick. A
+# > second judge grades fairly.
 #
 # ## The book's world: `MaximizationBias-v0`
 #
-# Sutton & Barto's Example 6.7, registered as a Gymnasium world when `qlearn_helpers` is
-# imported. Each episode starts in A. *Right* ends it at once with reward 0. *Left* leads to B
-# (reward 0), where each of 10 actions ends the episode with a reward drawn from a normal
-# distribution of mean -0.1 and variance 1. Left is worse on average, so the best policy goes
-# right; with $\varepsilon = 0.1$ and A's two actions, it still goes left 5 % of the time by
-# exploring. The exact values (value iteration on the world's mean rewards, $\gamma = 1$):
+# Sutton & Barto's Example 6.7 is a Gymnasium world, registered by `qlearn_helpers`.
+
+# %%
+# Figure: Diagram of Example 6.7: from the start state A, right ends the episode with reward 0; left leads to B with reward 0, and each of B's 10 actions ends the episode with a reward drawn from a normal distribution of mean -0.1 and standard deviation 1.
+fig, ax = plt.subplots(figsize=(9, 3.2), layout="constrained")
+draw_maximization_bias_world(ax)
+plt.show()
+
+# %% [markdown]
+# Left is worse on average, so the best policy goes right. With $\varepsilon = 0.1$ the agent
+# still goes left 5 % of the time: half of its random moves in A. The exact values, by
+# [value iteration](glossary.ipynb#value-iteration) on the mean rewards, with $\gamma = 1$:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -118,27 +156,58 @@ print("actions offered in A, B, end:", transition_table(env).available_actions.t
 # %% [markdown]
 # ## Double Q-learning: two tables, each graded by the other
 #
-# [Double Q-learning](glossary.ipynb#double-q-learning) (van Hasselt, 2010) applies the double
-# estimator to the target. It keeps two tables. At every step a fair coin picks the one that
-# learns, $Q_A$; it picks the next action, and the other table $Q_B$ values it:
-#
-# $$Q_A(s, a) \leftarrow Q_A(s, a) + \alpha\,\big(r + \gamma\, Q_B\big(s', \arg\max_{a'} Q_A(s', a')\big) - Q_A(s, a)\big)$$
-#
-# (no future term after a terminal transition). The agent acts epsilon-greedily on
-# $Q_A + Q_B$, and its greedy policy reads their mean. The package's rule, which exercise 10
-# asks you to write:
+# [Double Q-learning](glossary.ipynb#double-q-learning) (van Hasselt, 2010) puts the double
+# estimator into the target. It keeps two tables. At every step a fair coin picks the table
+# that learns; call it $Q_A$. $Q_A$ **picks** the best next action. The other table, $Q_B$,
+# **values** it. Here it is on state B, with the first trial above as the two tables.
 
 # %%
-print(inspect.getsource(double_q_learning_update))
+# Figure: Two bar charts of the same ten actions: table A's estimates, whose highest, action 6 at +1.20, is the pick, and table B's estimates, which value action 6 at -1.42.
+fig, axes = plt.subplots(1, 2, figsize=(10, 3.8), layout="constrained", sharey=True)
+picked = plot_who_picks_who_values(axes, one_reward[0][0], one_reward[1][0], true_value)
+plt.show()
 
 # %% [markdown]
+# Q-learning's target would use A's own max, +1.20. Double Q-learning's uses B's value of the
+# same action, -1.42. Here B's value is too low; over many trials the errors cancel out. Here
+# is the whole algorithm, in the style of Sutton & Barto's box (section 6.7).
+#
+# ```text
+# Double Q-learning
+#
+# Input: step size α in (0, 1]; exploration rate ε; discount γ; step cap max_steps
+# Start two tables, Q_A and Q_B, with 0 everywhere
+# Loop for each episode:
+#     S ← env.reset()
+#     Loop up to max_steps times:
+#         A ← ε-greedy action on Q_A(S, ·) + Q_B(S, ·)
+#         take A; observe R, S′, terminated, truncated
+#         flip a fair coin: on heads, swap the names Q_A and Q_B for this step
+#         A* ← argmax over a of Q_A(S′, a)              # Q_A picks (ties: the lowest action)
+#         future ← 0 if terminated, else Q_B(S′, A*)    # Q_B values
+#         Q_A(S, A) ← Q_A(S, A) + α (R + γ future − Q_A(S, A))
+#         S ← S′
+#         stop the episode if terminated or truncated
+# Output: the greedy policy of (Q_A + Q_B) / 2
+# ```
+#
+# The update, as `qlearn_helpers/tabular.py` computes it, in three lines.
+#
+# $$a^* = \arg\max_{a'} Q_A(s', a') \quad \text{(ties go to the lowest action)}$$
+#
+# $$\delta = r + \gamma\, Q_B(s', a^*) - Q_A(s, a) \qquad \big(\delta = r - Q_A(s, a) \text{ when terminated}\big)$$
+#
+# $$Q_A(s, a) \leftarrow Q_A(s, a) + \alpha\, \delta, \quad \text{and the update returns } \delta .$$
+#
+# Only $Q_A(s, a)$ changes, and each table learns on about half of the steps. Exercise 10 asks
+# you to write this update.
+#
 # ## Figure 6.5, over the book's 10,000 runs
 #
-# The book's settings (`BOOK_MAX_BIAS`): $\varepsilon = 0.1$ fixed, $\alpha = 0.1$,
-# $\gamma = 1$, 300 episodes, all values starting at 0. `maximization_bias` trains 10,000
-# independent runs of each algorithm with `train_many`, in lockstep; an episode of two steps
-# went left. Its caption says ties in epsilon-greedy choices were broken at random, so we
-# break them at random too (`ties="random"`).
+# The book's settings are `BOOK_MAX_BIAS`: $\varepsilon = 0.1$ fixed, $\alpha = 0.1$,
+# $\gamma = 1$, 300 episodes, values starting at 0. `maximization_bias` trains 10,000 runs of
+# each algorithm at once. An episode of two steps went left. Ties are broken at random, as in
+# the book.
 
 # %%
 print(BOOK_MAX_BIAS)
@@ -147,13 +216,14 @@ book = maximization_bias(n_runs=10_000, ties="random", seed=0)
 print(f"2 algorithms x 10,000 runs x 300 episodes in {time.perf_counter() - start:.1f} s")
 
 # %%
+# Figure: Share of 10,000 runs going left from A in each of 300 episodes: Q-learning climbs to 94 % by episode 23 and is still at 12 % at episode 300; Double Q-learning falls towards the optimal 5 % much sooner.
 episodes = np.arange(1, BOOK_MAX_BIAS.n_training_episodes + 1)
 labels = {"q_learning": "Q-learning", "double_q_learning": "Double Q-learning"}
 fig, ax = plt.subplots(figsize=(8, 4.5), layout="constrained")
 for alg, result in book.items():
     ax.plot(episodes, 100 * left_share(result), label=labels[alg])
 ax.axhline(5, color="black", ls="--", lw=1, label="optimal: 5 % (exploring only)")
-ax.set(xlabel="episode", ylabel="% left actions from A", ylim=(0, 100), xlim=(1, 300),
+ax.set(xlabel="episode", ylabel="% of runs going left from A", ylim=(0, 100), xlim=(1, 300),
        title="MaximizationBias-v0, 10,000 runs, ties broken at random (Sutton & Barto, Figure 6.5)")
 ax.grid(alpha=0.3)
 ax.legend()
@@ -168,26 +238,136 @@ for alg, result in book.items():
           f"  highest: {share.max():.3f} at episode {share.argmax() + 1}")
 
 # %% [markdown]
-# The shape is the book's. Both start at 50 %: every value is 0, so A's two actions tie and a
-# coin decides. Q-learning then goes left far more often than it should, peaking at 94 % at
-# episode 23, and after 300 episodes it still goes left about 12 % of the time, more than
-# twice the optimal 5 %. Double Q-learning drops towards 5 % much sooner (14 % at episode
-# 50, 7 % at 300). (An independent from-scratch simulation in the
-# tests, [`tests/references.py`](https://github.com/qlearn-course/qlearn-course/blob/main/tests/references.py) in the course's repository, agrees with these curves.)
+# The shape is the book's. Both curves start at 50 %: all values are 0, so a coin decides.
+# Q-learning then peaks at 94 % left, at episode 23. At episode 300 it still goes left 12 % of
+# the time, over twice the optimal 5 %. Double Q-learning falls much sooner: 14.5 % at episode 50,
+# 7 % at episode 300.
 #
-# Why Q-learning goes left: the first time it reaches B and draws a lucky positive reward, that
-# action's value rises above 0, so $\max_b Q(B, b) > 0$, and the next update of $Q(A,
-# \text{left})$ carries it back to A, where *left* now looks better than *right* (still 0).
-# Untried actions of B stay at 0, which is above their true -0.1 as well: early on the max is
-# held up both by lucky draws and by the starting zeros.
+# Why does Q-learning go left? Say it reaches B and draws a lucky positive reward. That
+# action's value rises above 0, so $\max_b Q(B, b) > 0$. The next update carries that max back
+# to $Q(A, \text{left})$. Now *left* looks better than *right*, still at 0. B's untried actions
+# also stay at 0, above their true -0.1. So early on, lucky draws and starting zeros hold the
+# max up.
 #
-# ## How the tie-breaking rule changes the start
+# ## Double Q-learning on the cliff
 #
-# The package's greedy choice (`np.argmax`) breaks ties towards the **lowest** action. In A,
-# left is action 0, so it wins every tie: in episode 1 the greedy choice is left, and the agent
-# goes left $0.9 + 0.1 \times \tfrac12 = 95\,\%$ of the time. The same runs with `ties="lowest"`:
+# The cliff's rewards have no noise, but a learner's estimates are noisy while it learns.
+# Here is chapter 7's experiment (`BOOK_CLIFF`: $\varepsilon = 0.1$, $\alpha = 0.5$, 500
+# episodes), 100 runs of each algorithm.
 
 # %%
+# Figure: Reward per training episode on CliffWalking, mean of 100 runs with a 25-75 % band: Double Q-learning starts lower but ends near -25 an episode, Q-learning near -50.
+cliff = compare_algorithms("CliffWalking-v1", BOOK_CLIFF, n_runs=100,
+                           algorithms=("q_learning", "double_q_learning"), seed=0)
+fig, ax = plt.subplots(figsize=(9, 4.5), layout="constrained")
+plot_learning_curves(ax, {labels[alg]: r.episode_returns for alg, r in cliff.items()}, smooth=10,
+                     ylim=(-150, 0))
+ax.set_title("CliffWalking, epsilon = 0.1, alpha = 0.5: reward collected while learning")
+plt.show()
+
+# %%
+# NBVAL_CHECK_OUTPUT
+cliff_model = transition_table(make_env("CliffWalking-v1"))
+Q_cliff, _ = value_iteration(make_env("CliffWalking-v1"), 1.0)
+edge = np.arange(25, 35)  # row 2, columns 1-10: the cells just above the cliff, where "down" falls
+
+
+def report(results):
+    """Per algorithm: greedy path lengths, reward while learning, the edge's values against the exact."""
+    for alg, r in results.items():
+        found = [greedy_path(q, cliff_model) for q in r.Qtables]
+        lengths, counts = np.unique([len(p) - 1 for p in found if not loops(p)], return_counts=True)
+        print(f"{labels[alg]:18} greedy path: " + ", ".join(f"{n} steps in {c} runs"
+                                                          for n, c in zip(lengths, counts))
+              + f"; a loop in {sum(map(loops, found))} runs")
+        print(f"{'':18} reward per episode over the last 100 training episodes: "
+              f"{r.episode_returns[:, -100:].mean():.1f}")
+        below = (r.Qtables[:, edge, 1] - Q_cliff[edge, 1]).mean()
+        print(f"{'':18} value of 'right' along the edge, learned minus exact: {below:.1f} on average")
+        if len(r.tables) == 2:  # Double Q-learning: does a table still rank the fall first?
+            fall_first = np.mean([table[:, edge].argmax(axis=2) == 2 for table in r.tables])
+            never_tried = np.mean([table[:, edge, 2] == 0 for table in r.tables])
+            print(f"{'':18} edge cells where a table ranks the fall first: {fall_first:.0%}; "
+                  f"where it never tried the fall (still 0): {never_tried:.0%}")
+
+
+report(cliff)
+
+# %% [markdown]
+# On the cliff it is Double Q-learning that is wrong, and wrong **low**. All 100 Q-learning runs
+# learned the 13-step path along the edge, with exact values there. Double Q-learning's values
+# along the edge are about 70 too low. So none of its runs walks the whole edge: 94 take 17
+# steps, 3 take 15 and 3 take 19.
+
+# %%
+# Figure: The cliff grid with Q-learning's 13-step path along the edge and Double Q-learning's three most common paths, all 17 steps, which climb to the top rows before coming down to the goal.
+paths = {"Q-learning, all 100 runs": greedy_path(cliff["q_learning"].Qtables[0], cliff_model)}
+double_paths = common_greedy_paths(cliff["double_q_learning"].Qtables, cliff_model, top=None)
+for path, share in double_paths[:3]:
+    paths[f"Double Q-learning, {share:.0%} of runs"] = path
+fig, ax = plt.subplots(figsize=(11, 4), layout="constrained")
+plot_paths(ax, paths, make_env("CliffWalking-v1"))
+ax.set_title(f"Greedy paths after 500 episodes: Double Q-learning's 100 runs took {len(double_paths)} "
+             "different paths")
+plt.show()
+
+# %%
+# Figure: Learned value of moving right in each edge cell, columns 1 to 10: Q-learning's mean lies on the exact values, from -12 to -3, while Double Q-learning's mean lies about 70 lower.
+fig, ax = plt.subplots(figsize=(9, 4), layout="constrained")
+plot_values_along(ax, edge - 24, {labels[alg]: r.Qtables[:, edge, 1] for alg, r in cliff.items()},
+                  exact=Q_cliff[edge, 1], xlabel="column of the edge cell (row 2, just above the cliff)")
+ax.set(ylabel="Q(s, right)", title="The value of moving right along the edge, after 500 episodes")
+plt.show()
+
+# %% [markdown]
+# Away from the edge, Double Q-learning falls less while it explores. So it collects more
+# reward per training episode: -24.5 against -50.7 over the last 100 episodes. (SARSA did the
+# same in chapter 7, for another reason.) It learns more slowly at first, because each table
+# learns on only half of the steps.
+#
+# Why are its values so low? Its target is one table's value of the *other* table's favourite
+# next move. A table that never tried the fall from an edge cell still values it at 0, above
+# every move it has tried. So it ranks the fall first. The other table knows that the fall
+# costs about -100, and hands that back as the target. Moving right along the edge then looks
+# terrible. After 500 episodes a table ranks the fall first in 21 % of the edge cells, and in
+# 16 % it never tried it. With $\varepsilon = 0.1$ the agent rarely comes back to correct them.
+# This is the algorithm, not a bug: it matches an independent implementation number for number
+# ([`tests/references.py`](https://github.com/qlearn-course/qlearn-course/blob/main/tests/references.py)).
+#
+# Double Q-learning cures *over*estimation. Where the rewards are noisy (state B), it removes
+# a real bias. Where they are not (the cliff), it can add one of its own.
+#
+# ## From tables to networks: Double DQN
+#
+# [DQN](glossary.ipynb#dqn) (Mnih et al., *Nature*, 2015) is Q-learning with a neural network
+# in place of the table; chapter 12 meets it. Its target uses a frozen copy of the network,
+# the *target network* $Q^-$, refreshed only every so many updates. The two targets:
+#
+# $$\text{DQN:}\quad r + \gamma \max_{a'} Q^-(s', a') \qquad\qquad \text{Double DQN:}\quad r + \gamma\, Q^-\big(s', \arg\max_{a'} Q(s', a')\big)$$
+#
+# A max over noisy network outputs overestimates, as the max over B's estimates did.
+# [Double DQN](glossary.ipynb#double-dqn) (van Hasselt, Guez and Silver, 2016) uses the two
+# networks DQN already has. The online network $Q$ **picks**; the target network $Q^-$
+# **values**. Its authors report smaller overestimates than DQN's on Atari games, and much
+# better scores on several of them.
+#
+# ## Going deeper
+#
+# Three side investigations; each fold explains the cells below it.
+#
+# <details><summary>Going deeper: how does the tie-breaking rule change the start?</summary>
+#
+# The package's greedy choice (`np.argmax`) breaks [ties](glossary.ipynb#tie-breaking) towards
+# the **lowest** action. In A, that is left. So in episode 1 the agent goes left
+# $0.9 + 0.1 \times \tfrac12 = 95\,\%$ of the time: the rule, not the bias. The cells below
+# rerun the 10,000 runs with `ties="lowest"`. At episode 10, Q-learning goes left 95 % of the
+# time instead of 87 %, and Double Q-learning 27 % instead of 46 %. At episode 300 the rules
+# differ by under one point. To reproduce the book's figure, use the book's rule.
+#
+# </details>
+
+# %%
+# Figure: The first 40 episodes of the left share under two tie-breaking rules: with ties to the lowest action both algorithms start at 95 % left, with random ties at 50 %.
 lowest = maximization_bias(n_runs=10_000, ties="lowest", seed=0)
 fig, ax = plt.subplots(figsize=(8, 4), layout="constrained")
 for (alg, result), colour in zip(book.items(), ("C0", "C1")):
@@ -195,8 +375,8 @@ for (alg, result), colour in zip(book.items(), ("C0", "C1")):
     ax.plot(episodes[:40], 100 * left_share(lowest[alg])[:40], color=colour, ls=":",
             label=f"{labels[alg]}, ties to the lowest action (left)")
 ax.axhline(5, color="black", ls="--", lw=1, label="optimal: 5 %")
-ax.set(xlabel="episode", ylabel="% left actions from A", ylim=(0, 100),
-       title="the first 40 episodes under two tie-breaking rules, 10,000 runs each")
+ax.set(xlabel="episode", ylabel="% of runs going left from A", ylim=(0, 100),
+       title="The first 40 episodes under two tie-breaking rules, 10,000 runs each")
 ax.grid(alpha=0.3)
 ax.legend(fontsize=8)
 plt.show()
@@ -209,29 +389,31 @@ for alg, result in lowest.items():
     print(f"{labels[alg]:18}", "  ".join(f"episode {e}: {share[e - 1]:.3f}" for e in (1, 10, 50, 300)))
 
 # %% [markdown]
-# With ties to the lowest action both algorithms start at 95 % left, because of the rule, not
-# the bias. The rule changes the first episodes a lot: at episode 10, Q-learning goes left 95 %
-# instead of 87 %, Double Q-learning 27 % instead of 46 %. Once ties have become rare the
-# curves run together (at episode 300 they differ by less than one percentage point). To
-# reproduce the book's figure the rule has to be the book's.
+# <details><summary>Going deeper: how far off is each target's belief about B?</summary>
 #
-# ## The bias, measured
+# Q-learning's target for $Q(A, \text{left})$ is $\max_b Q(B, b)$; the truth is -0.1. Double
+# Q-learning's is $Q_B(B, \arg\max_b Q_A(B, b))$, averaged over both roles of the tables. The
+# cells below measure both, over 2,000 runs of 10 to 1,000 episodes.
 #
-# Q-learning's target for $Q(A, \text{left})$ is $\max_b Q(B, b)$; the true value of B's best
-# action is -0.1. Double Q-learning's target uses $Q_B(B, \arg\max_b Q_A(B, b))$ instead (we
-# average it over both roles of the two tables). Below: both estimates, averaged over 2,000
-# runs, after training for 10 to 1,000 episodes (each a fresh set of runs with the book's
-# settings and random ties).
+# Q-learning's belief stays above the truth: -0.064 after 1,000 episodes. Double Q-learning's
+# ends *below* it, at -0.155. With ten equal actions the double estimator cannot err low, so
+# why? Because of what the agent tries. An action of B that dropped by bad luck is rarely tried
+# again, and once B looks bad the agent rarely goes left. So low estimates stay, and high ones
+# get corrected. The last cell acts at random ($\varepsilon = 1$), so that the values no longer
+# decide what is tried. Then the double estimate is -0.095, and Q-learning's max is +0.254.
+# Choosing had hidden part of Q-learning's bias.
+#
+# </details>
 
 # %%
+# Figure: Mean over 2,000 runs of each target's estimate of state B's best value after 10 to 1,000 episodes, against the true -0.1: Q-learning's starts above the truth, Double Q-learning's ends below it.
 def b_estimates(settings, n_runs=2_000):
-    """What each target believes B's best action is worth, as the mean over n_runs runs:
-    Q-learning's max_b Q(B, b), and Double Q-learning's Q_B(B, argmax_b Q_A(B, b)) over both roles."""
+    """What each target believes B's best action is worth, as the mean over n_runs runs."""
     q = train_many("MaximizationBias-v0", settings, n_runs, seed=1, ties="random")
     d = train_many("MaximizationBias-v0", settings, n_runs, algorithm="double_q_learning", seed=1,
                    ties="random")
     a, b, runs = d.tables[0][:, 1, :], d.tables[1][:, 1, :], np.arange(n_runs)
-    double = (b[runs, a.argmax(axis=1)] + a[runs, b.argmax(axis=1)]) / 2
+    double = (b[runs, a.argmax(axis=1)] + a[runs, b.argmax(axis=1)]) / 2  # both roles of the two tables
     return {"q_learning": q.Qtables[:, 1, :].max(axis=1).mean(), "double_q_learning": double.mean()}
 
 
@@ -241,13 +423,13 @@ for n in checkpoints:
     for alg, value in b_estimates(BOOK_MAX_BIAS.replace(n_training_episodes=n)).items():
         estimates[alg].append(value)
 
-fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
+fig, ax = plt.subplots(figsize=(8, 4), layout="constrained")
 ax.semilogx(checkpoints, estimates["q_learning"], marker="o", label="Q-learning: max_b Q(B, b)")
-ax.semilogx(checkpoints, estimates["double_q_learning"], marker="o",
+ax.semilogx(checkpoints, estimates["double_q_learning"], marker="s", ls="--",
             label="Double Q-learning: Q_B(B, argmax_b Q_A(B, b))")
-ax.axhline(-0.1, color="black", ls="--", lw=1, label="true value of B's best action: -0.1")
-ax.set(xlabel="episodes trained", ylabel="estimate of B's best value (mean of 2,000 runs)",
-       title="what each target believes state B is worth")
+ax.axhline(-0.1, color="black", ls=":", lw=1.5, label="true value of B's best action: -0.1")
+ax.set(xlabel="episodes trained (log scale)", ylabel="estimate of B's best value\n(mean of 2,000 runs)",
+       title="What each target believes state B is worth")
 ax.grid(alpha=0.3)
 ax.legend(fontsize=8)
 plt.show()
@@ -258,22 +440,6 @@ print("episodes trained  " + "".join(f"{n:>8}" for n in checkpoints))
 for alg, values in estimates.items():
     print(f"{labels[alg]:17} " + "".join(f"{v:8.3f}" for v in values))
 
-# %% [markdown]
-# Q-learning's belief about B stays above the truth throughout: after 300 episodes it is still
-# above -0.1, and even after 1,000 it has not come down to it. With $\alpha = 0.1$ each value
-# averages only its last ten or so rewards, so B's values keep a spread, and the max keeps
-# picking the lucky one.
-#
-# Double Q-learning's estimate starts near 0 (B's values start at 0 and learn only when the
-# agent goes left), is at -0.09 after 300 episodes, and after 1,000 is clearly *below* -0.1
-# (-0.15). That last part is not the double estimator: with ten equally good actions it cannot
-# err low (the theory box). It comes from what the agent chooses to try. An action of B whose
-# value dropped by bad luck is rarely tried again, and once B as a whole looks bad the agent
-# rarely goes left, so low estimates are left standing while high ones get corrected. Take the
-# choice away, and the double estimate no longer drops below the truth. The same 2,000 runs of
-# 1,000 episodes, acting at random (epsilon 1), so that what they try no longer depends on their
-# values:
-
 # %%
 # NBVAL_CHECK_OUTPUT
 at_random = b_estimates(BOOK_MAX_BIAS.replace(n_training_episodes=1_000, max_epsilon=1.0,
@@ -282,74 +448,13 @@ for alg, value in at_random.items():
     print(f"{labels[alg] + ',':18} acting at random for 1,000 episodes: {value:6.3f} (true value: -0.1)")
 
 # %% [markdown]
-# Acting at random, Double Q-learning's estimate is -0.09, still coming down to -0.1 from the
-# starting zeros, and Q-learning's max is +0.25. So the same effect also pulls
-# Q-learning's estimate down when the agent chooses (to -0.06 after 1,000 episodes above): part
-# of its bias is hidden, not gone.
+# <details><summary>Going deeper: can Double Q-learning find the short path on the cliff?</summary>
 #
-# ## Double Q-learning on the cliff
+# Yes, if both tables learn the fall in every edge cell first. Below, epsilon starts at 1 and
+# decays (0.01 an episode) to the same 0.1. Then 89 of the 100 Double Q-learning runs take the
+# 13-step path, the edge's values are 0.3 off on average, and no table ranks the fall first.
 #
-# The cliff's rewards have no noise, but a learner's estimates are still noisy while they
-# learn. Chapter 7's experiment (`BOOK_CLIFF`: $\varepsilon = 0.1$, $\alpha = 0.5$, 500
-# episodes), now Q-learning against Double Q-learning, 100 runs each:
-
-# %%
-cliff = compare_algorithms("CliffWalking-v1", BOOK_CLIFF, n_runs=100,
-                           algorithms=("q_learning", "double_q_learning"), seed=0)
-fig, ax = plt.subplots(figsize=(9, 4.5), layout="constrained")
-plot_learning_curves(ax, {labels[alg]: r.episode_returns for alg, r in cliff.items()}, smooth=10,
-                     ylim=(-150, 0))
-ax.set_title("CliffWalking, epsilon = 0.1, alpha = 0.5: reward collected while learning")
-plt.show()
-
-# %%
-# NBVAL_CHECK_OUTPUT
-Q_cliff, _ = value_iteration(make_env("CliffWalking-v1"), 1.0)
-edge = np.arange(25, 35)  # row 2, columns 1-10: the cells just above the cliff, where "down" falls
-
-
-def report(results):
-    """The runs' greedy returns, and how their values of the edge compare with the exact ones."""
-    for alg, r in results.items():
-        greedy = evaluate_many("CliffWalking-v1", r.Qtables, 1, 100)[:, 0]
-        returns, counts = np.unique(greedy, return_counts=True)
-        print(f"{labels[alg]:18} greedy returns: " + ", ".join(f"{int(v)}: {c} runs" for v, c in
-                                                             zip(returns, counts)))
-        below = (r.Qtables[:, edge, 1] - Q_cliff[edge, 1]).mean()
-        print(f"{'':18} value of 'right' along the edge, learned minus exact: {below:.1f} on average")
-        if len(r.tables) == 2:  # Double Q-learning: does a table still rank the fall first?
-            fall_first = np.mean([table[:, edge].argmax(axis=2) == 2 for table in r.tables])
-            never_tried = np.mean([table[:, edge, 2] == 0 for table in r.tables])
-            print(f"{'':18} edge cells where a table ranks the fall first: {fall_first:.0%} "
-                  f"(there it has never tried the fall, still at 0: {never_tried:.0%})")
-
-
-report(cliff)
-
-# %% [markdown]
-# On the cliff it is Double Q-learning that is wrong, and wrong **low**. Q-learning's runs all
-# learned the 13-step path along the edge, with the edge's values equal to the exact ones.
-# Double Q-learning's values of moving right along the edge are far below the truth (by about
-# 69 on average), so most of its runs keep away from the cliff: 91 of the 100 take a 17-step
-# path that climbs to the top row, 4 a 15-step path one row up from the edge, and 2 loop.
-# Staying away from the edge also spares it the falls while it explores, so it collects more
-# reward per training episode than Q-learning (about -25 against -50 in the curves above), as
-# SARSA did in chapter 7, for another reason. It also learns more slowly at first: each table is updated on only half the
-# steps (its curve starts lower).
-#
-# Why so low? Double Q-learning's target is one table's value of the *other* table's favourite
-# next move. On the edge, a table that has tried the fall only once or twice there, or never
-# (its value still the starting 0), can still rank the fall first. The other table knows that
-# the fall costs about -100 and hands that value back as the target, so moving right along the
-# edge looks terrible. After 500 episodes a table still ranks the fall first in about one edge
-# cell in five (21 %), most of them (15 %) cells where it has never tried it. Once the agent
-# keeps away from the edge, with $\varepsilon = 0.1$ it rarely comes back to correct them.
-# This is the algorithm with these settings, not a bug: in the tests, the package's Double
-# Q-learning matches an independent implementation number for number
-# ([`tests/references.py`](https://github.com/qlearn-course/qlearn-course/blob/main/tests/references.py)).
-# Give both tables many random moves at the start, so that each learns the fall in every edge
-# cell before the agent settles, and the short path comes back. The same runs with epsilon
-# starting at 1 and decaying (0.01 an episode) to the same 0.1:
+# </details>
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -357,58 +462,29 @@ report(compare_algorithms("CliffWalking-v1", BOOK_CLIFF.replace(max_epsilon=1.0,
                           n_runs=100, algorithms=("q_learning", "double_q_learning"), seed=0))
 
 # %% [markdown]
-# With a long random start, 81 of the 100 Double Q-learning runs take the 13-step path, the
-# edge's values are within about 1 of the exact ones, and no table ranks the fall first.
-#
-# Double Q-learning is the cure for *over*estimation. Where the noise is in the rewards (state
-# B), it removes a real bias; where there is none (the cliff), it can add one of its own.
-#
-# ## From tables to networks: Double DQN
-#
-# [DQN](glossary.ipynb#dqn) (Mnih et al., "Human-level control through deep reinforcement
-# learning", *Nature*, 2015) is Q-learning with a neural network in place of the table
-# (chapter 12 says why a table stops working). Its target uses a second copy of the network,
-# the *target network* $Q^-$, which is held fixed and refreshed from the first only every so
-# many updates:
-#
-# $$\text{DQN:}\quad r + \gamma \max_{a'} Q^-(s', a') \qquad\qquad \text{Double DQN:}\quad r + \gamma\, Q^-\big(s', \arg\max_{a'} Q(s', a')\big)$$
-#
-# The max over noisy network outputs overestimates exactly as the max over B's table entries
-# did. [Double DQN](glossary.ipynb#double-dqn) (van Hasselt, Guez and Silver, 2016) is this
-# chapter's idea with the two networks DQN already has: the online network $Q$ **picks** the
-# action, the target network $Q^-$ **values** it. They report that it reduces the
-# overestimates DQN makes on Atari games, and that it scores much better on several of them.
-#
 # ## Recap
 #
 # - The max of noisy estimates is too high on average: maximization bias.
 # - Q-learning's target takes such a max, so on Example 6.7 it goes left far more than 5 %.
-# - Double Q-learning picks with one table and values with the other; it removes the upward
-#   bias but can err low: on the cliff's edge, a fall one table has barely tried is valued by
-#   the other.
-# - What an agent chooses to try biases its estimates too: a value that dropped by bad luck is
-#   rarely tried again, so it stays low.
-# - Figure 6.5 needs the book's random tie-breaking; ties to the lowest action start both
-#   curves at 95 % left.
+# - Double Q-learning picks with one table and values with the other. It removes the upward
+#   bias, but it can err low, as on the cliff's edge.
 # - Double DQN is the same idea with an online and a target network.
 #
 # ## Try this
 #
-# 1. Run `maximization_bias` with `BOOK_MAX_BIAS.replace(initial_value=-0.1)` (pass it as
-#    `config=`). Look at Q-learning's early peak: how much of it came from the zeros of untried
-#    actions, and how much is left from the noise alone? (The peak is gone: the curve starts at
-#    50 % and is at 19 % by episode 10. Yet at episode 300 it still goes left about 14 % of the
-#    time: that part is the noise.)
+# 1. Predict first: without the starting zeros, does Q-learning still peak early? Run
+#    `maximization_bias(config=BOOK_MAX_BIAS.replace(initial_value=-0.1))` and look at
+#    Q-learning's `left_share` at episodes 1, 10 and 300. You should see no peak: 50 %, then
+#    19 % at episode 10. Yet 14 % remain at episode 300, and that part is the noise.
 # 2. Make B's rewards certain: `train_many("MaximizationBias-v0", BOOK_MAX_BIAS, 2_000,
-#    ties="random", std=0.0)`, then the same with `algorithm="double_q_learning"`. Look at
-#    `left_share` of each: without noise, is there any bias left? (Both algorithms are at the optimal 5 % by episode 50. Before that they go left
-#    up to about half the time, while B's untried actions keep their starting 0.)
+#    ties="random", std=0.0)`, with and without `algorithm="double_q_learning"`. Look at
+#    `left_share`: is any bias left? Both are at about the optimal 5 % by episode 50.
+#    Before that, B's untried zeros lure them left up to half of the time.
 # 3. On the cliff, give Double Q-learning a smaller step and more time:
 #    `report(compare_algorithms("CliffWalking-v1", BOOK_CLIFF.replace(learning_rate=0.1,
 #    n_training_episodes=2_000), 100, ("q_learning", "double_q_learning"), seed=0))`. Look at
-#    the edge's error (about -7 instead of -69) and at the paths: only 8 runs take the 13-step
-#    path. A small error along the whole edge is enough, because that path is only 4 steps
-#    shorter than the 17-step one.
+#    the edge's error and at the paths. The error falls to about -7, yet only 12 runs take the
+#    13-step path. A small error is enough, because a 17-step path is only 4 steps longer.
 #
 # ## Check yourself
 
@@ -421,78 +497,88 @@ quiz("10_double_q_learning")
 # <!-- answer key of quiz 10_double_q_learning: written from qlearn_helpers/grading/quizzes/10_double_q_learning.toml by the build -->
 # <details><summary><b>Reading without running the notebook?</b> Open this for the questions; each answer is folded under its question.</summary>
 #
-# **1. In Example 6.7, left from A is worth -0.1 and right 0. Why does Q-learning go left far more often than the 5 % that exploring explains?**
+# **1. Predict before you run the first cell: ten actions are worth -0.1 each, and each estimate is one reward of standard deviation 1. What is the max of the ten on average?**
 #
-# - (a) Its target for left is the max over B's noisy estimates, which is above -0.1 on average and often above 0.
-# - (b) Left really is better early on.
-# - (c) Epsilon 0.1 is too large.
+# - (a) +3.00
+# - (b) +1.44
+# - (c) -0.1
+# - (d) +0.90
 #
 # <details><summary>Answer</summary>
 #
-# **(a) Its target for left is the max over B's noisy estimates, which is above -0.1 on average and often above 0.** The max picks whichever of B's values came out luckiest, so left looks better than right.
+# **(b) +1.44** The max keeps the luckiest of ten draws: on average 1.54 standard deviations above -0.1.
 #
-# - Not (b): Every reward in B has mean -0.1 from the first episode on; only the estimates look better.
-# - Not (c): Exploring explains exactly 5 % left; the rest comes from the estimates.
+# - Not (a): The max reaches +3 in some trials, but rarely. Its average is +1.44.
+# - Not (c): That is each estimate's own average. The max is at least as large as each of them, so its average is higher.
+# - Not (d): That is one standard deviation above the truth. The luckiest of ten lies further out.
 #
 # </details>
 #
-# **2. What does Double Q-learning change in Q-learning's target?**
+# **2. Double Q-learning's target reads Q_B at the action that Q_A ranks first. Why does that remove the upward bias?**
 #
-# - (a) It takes the max of the mean of the two tables.
-# - (b) It takes the min instead of the max.
-# - (c) One table picks the best next action, the other table says what it is worth.
+# - (a) Table B always holds lower values than table A.
+# - (b) It takes the min of the two tables instead of the max.
+# - (c) B's noise had no say in which action A picked.
+# - (d) Two tables average out the noise before the max.
 #
 # <details><summary>Answer</summary>
 #
-# **(c) One table picks the best next action, the other table says what it is worth.** The table that values the action knows nothing of the noise that made it look best.
+# **(c) B's noise had no say in which action A picked.** So on average B reports the picked action's true value, which is never above the best one.
 #
-# - Not (a): That is one noisy estimate again: the noise that picks the action also grades it.
-# - Not (b): That would err low at every step; Double Q-learning still picks by argmax.
+# - Not (a): Neither is lower on average: the coin gives both tables the same kind of samples and both roles.
+# - Not (b): That would err low at every step. Double Q-learning still picks with argmax.
+# - Not (d): A max over averaged tables is still a max over noisy values. It errs high, a little less.
 #
 # </details>
 #
-# **3. With ties broken towards the lowest action (left is 0), what share of runs goes left in episode 1?**
+# **3. Predict: ties go to the lowest action (left), and epsilon is 0.1. What share of runs goes left in episode 1?**
 #
-# - (a) 5 %.
-# - (b) 95 %: the tie makes left the greedy choice (90 %), plus half of the 10 % random moves.
-# - (c) 50 %.
+# - (a) 95 %
+# - (b) 90 %
+# - (c) 50 %
+# - (d) 5 %
 #
 # <details><summary>Answer</summary>
 #
-# **(b) 95 %: the tie makes left the greedy choice (90 %), plus half of the 10 % random moves.** On a fresh table every value is 0, so the tie rule decides the greedy choice.
+# **(a) 95 %** All values are 0, so the tie makes left greedy (90 %), and half the random moves go left too (5 %).
 #
-# - Not (a): That is what the optimal policy does; on a fresh table nothing is learned yet.
+# - Not (b): That counts only the greedy moves. Half of the random ones go left too.
 # - Not (c): That is the book's rule: ties broken at random, so a coin decides.
+# - Not (d): That is the optimal share. On a fresh table nothing is learned yet: the tie rule decides.
 #
 # </details>
 #
-# **4. In Double DQN, which network picks the next action and which one values it?**
+# **4. In Double DQN, which network picks the next action, and which one values it?**
 #
-# - (a) The online network picks it (argmax); the target network values it.
-# - (b) The target network both picks and values it.
-# - (c) Each of two online networks picks and values its own action.
+# - (a) The online network picks; the target network values.
+# - (b) The target network both picks and values.
+# - (c) Both networks are averaged, then the max is taken.
+# - (d) Each of two online networks picks and values its own action.
 #
 # <details><summary>Answer</summary>
 #
-# **(a) The online network picks it (argmax); the target network values it.** It reuses the two networks DQN already has as the two estimates.
+# **(a) The online network picks; the target network values.** It reuses DQN's two networks: the one being trained picks, the frozen copy values.
 #
-# - Not (b): That is DQN's own target, max over the target network, with its upward bias.
-# - Not (c): Picking and valuing with the same estimate is what causes the bias.
+# - Not (b): That is DQN's own target, with its upward bias.
+# - Not (c): That is still one max over noisy values, so it still errs high.
+# - Not (d): Picking and valuing with one estimate is what causes the bias.
 #
 # </details>
 #
-# **5. On the cliff, Double Q-learning's runs mostly took a path away from the edge. Why?**
+# **5. On the cliff, no Double Q-learning run walks the whole edge after 500 episodes. Why?**
 #
-# - (a) The path along the edge is not the shortest.
-# - (b) Double Q-learning is on-policy, like SARSA.
-# - (c) Its values for moving along the edge came out far below the exact ones, so the greedy choice avoids the edge.
+# - (a) Its values of moving along the edge are far too low.
+# - (b) The path along the edge is not the shortest.
+# - (c) Double Q-learning is on-policy, like SARSA.
+# - (d) Each table learns on half the steps, so 500 episodes are too few.
 #
 # <details><summary>Answer</summary>
 #
-# **(c) Its values for moving along the edge came out far below the exact ones, so the greedy choice avoids the edge.** The double estimate can err low: where one table still ranks the fall first, the other values it at about -100. The lesson compares the learned values with the exact ones.
+# **(a) Its values of moving along the edge are far too low.** Where one table ranks the fall first, the other values it at about -100: the edge ends 70 too low.
 #
-# - Not (a): It is: 13 steps, the best possible.
-# - Not (b): Its target does not use the action taken next: it is off-policy, like Q-learning.
+# - Not (b): It is the shortest: 13 steps, the best possible.
+# - Not (c): Its target ignores the action taken next: it is off-policy, like Q-learning.
+# - Not (d): With a long random start, 500 episodes find the short path in 89 of 100 runs. The low values are the trouble.
 #
 # </details>
 #
@@ -503,8 +589,9 @@ quiz("10_double_q_learning")
 #
 # Open [exercise 10 — the Double Q-learning update](../exercises/10_double_q_learning.ipynb)
 # ([in Colab](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/exercises/10_double_q_learning.ipynb))
-# and write `double_q_learning_update`; its checker tells you what to fix, and then your rule
-# trains on the book's world. A worked version is in `solutions/`, for afterwards.
+# and write `double_q_learning_update`. Its checker tells you what to fix. Then your rule
+# trains on the book's world, and a short "why" question follows. A worked version is in
+# `solutions/`, for afterwards.
 #
 # **Next:** [Chapter 11 — The capstone](11_capstone.ipynb): your own choices on two harder
 # worlds, graded against the best possible.

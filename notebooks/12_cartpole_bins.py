@@ -18,16 +18,15 @@ if "google.colab" in sys.modules:
 # # Chapter 12 — Where tables end: CartPole in bins
 #
 # **In this chapter you will**
-# - Meet CartPole, whose four observations are real numbers, and see why a table cannot hold it as it is.
-# - Cut its observations into bins with an observation wrapper, and choose ranges for the two speeds, which have no bounds.
-# - Train Q-learning on the binned world and see the number of bins decide the result: too few, and states that need different pushes share a cell; too many, and most cells are never visited.
-# - Report the honest result: the mean of 100 greedy episodes on fixed seeds, with its confidence interval, against a random policy and the world's `reward_threshold`.
-# - See why a table stops working as dimensions are added, and what replaces it: function approximation, DQN and Double DQN.
+# - Meet CartPole, whose four observations are real numbers, and see why a table cannot hold it.
+# - Cut its observations into bins, and choose ranges for its two speeds.
+# - See the bins decide the result: too few merge states that need different pushes, too many are never visited.
+# - Report an honest result: 100 greedy episodes on fixed seeds, with a confidence interval.
+# - See why tables stop working as dimensions are added, and what replaces them: DQN.
 #
-# References: A. G. Barto, R. S. Sutton and C. W. Anderson, "Neuronlike adaptive elements that
-# can solve difficult learning control problems", *IEEE Transactions on Systems, Man, and
-# Cybernetics* 13 (1983), the cart-pole problem that Gymnasium's CartPole follows; V. Mnih et
-# al., "Human-level control through deep reinforcement learning", *Nature* 518 (2015), DQN.
+# References: Barto, Sutton and Anderson, "Neuronlike adaptive elements that can solve
+# difficult learning control problems", *IEEE Trans. SMC* 13 (1983), the cart-pole problem;
+# Mnih et al., "Human-level control through deep reinforcement learning", *Nature* 518 (2015).
 
 # %%
 import time
@@ -38,18 +37,57 @@ import numpy as np
 
 from qlearn_helpers import Config, QLearnError, evaluate_agent, make_env, train
 from qlearn_helpers.binning import CARTPOLE_RANGES
+from qlearn_helpers.config import MAX_CELLS
+from qlearn_helpers.course.plots import (
+    draw_cartpole,
+    draw_dqn,
+    plot_binned_policy,
+    plot_bins_plane,
+    plot_cells_against_dimensions,
+    plot_observed_range,
+    plot_scores,
+    plot_traces,
+    plot_visit_histogram,
+)
 
 notebook_start = time.perf_counter()
 
 # %% [markdown]
 # ## A world without a table
 #
-# In `CartPole-v1` a pole stands on a cart; the agent pushes the cart left (action 0) or right
-# (1) and earns +1 for every step the pole stays up. The episode ends when the pole leans more
-# than 12 degrees or the cart leaves the track, and is cut after 500 steps. Every earlier world
-# told the agent which of at most 500 cells it was in; CartPole tells it four real numbers:
-# cart position, cart velocity, pole angle and pole angular velocity. There is no list of
-# states to give a row each, and `make_env` says so:
+# In `CartPole-v1` a pole stands on a cart. The agent pushes the cart left (action 0) or right
+# (action 1). It earns +1 for every step the pole stays up. The episode ends when the pole
+# leans more than 12 degrees or the cart leaves the track. It is cut after 500 steps.
+#
+# Every earlier world told the agent which of at most 500 cells it was in. CartPole tells it
+# four real numbers: the cart's position and velocity, the pole's angle and angular velocity.
+# Here they are at the end of an episode of random pushes.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+raw = gym.make("CartPole-v1")
+rng = np.random.default_rng(0)
+seen, first_episode = [], None
+for episode in range(200):  # 200 episodes of random pushes: the observations a beginner meets
+    observation, _ = raw.reset(seed=10_000 + episode)
+    done = False
+    while not done:
+        seen.append(observation)
+        observation, _, terminated, truncated, _ = raw.step(int(rng.integers(2)))
+        done = terminated or truncated
+    if first_episode is None:
+        first_episode = np.array(seen)
+seen = np.array(seen)
+print(f"episode 1 lasted {len(first_episode)} steps; its last observation:", np.round(first_episode[-1], 3))
+
+# %%
+# Figure: A cart on its track with the pole leaning, each of CartPole's four observations labelled with its value at the last step of a random episode: cart position and velocity, pole angle and angular velocity.
+fig, ax = plt.subplots(figsize=(9, 4), layout="constrained")
+draw_cartpole(ax, first_episode[-1])
+plt.show()
+
+# %% [markdown]
+# There is no list of states to give a row each, and `make_env` says so.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -60,7 +98,6 @@ except QLearnError as err:
 
 # %%
 # NBVAL_CHECK_OUTPUT
-raw = gym.make("CartPole-v1")
 space, cartpole = raw.observation_space, raw.unwrapped
 print("observation space:", space)
 for name, low, high in zip(("cart position", "cart velocity", "pole angle", "angular velocity"),
@@ -73,41 +110,37 @@ print("reward_threshold:", raw.spec.reward_threshold)
 # %% [markdown]
 # ## Cutting observations into bins
 #
-# [Binning](glossary.ipynb#binning) gives the table its rows back. Each dimension's range is
-# cut into a few bins of equal width, and each observation becomes the number of the cell it
-# falls into, the bin indices combined like the digits of a number. `BinObservation` is a
-# Gymnasium *observation wrapper*: it changes what `reset` and `step` return, nothing else, so
-# `train` and `evaluate_agent` work on the binned world unchanged. `make_env("CartPole-v1",
-# bins=...)` wraps CartPole with it, one bin count per dimension (1 ignores a dimension).
+# [Binning](glossary.ipynb#binning) gives the table its rows back. Cut each dimension's range
+# into a few bins of equal width. Read an observation's bin numbers like the digits of a
+# number, and they name one cell: one row of the table. `make_env("CartPole-v1", bins=...)`
+# does this with an *observation wrapper*, `BinObservation`, one bin count per dimension (1
+# ignores a dimension). The wrapper changes only what `reset` and `step` return, so `train`
+# works on the binned world unchanged.
 #
-# Each dimension needs a range. Position and angle have natural ones: the limits at which the
-# episode ends, ±2.4 and ±0.21 rad (Gymnasium's own bounds are twice that, and a table would
-# waste half its bins on values that end the episode). The two speeds have no bounds at all.
-# The range should hold the speeds the agent really meets, which are largest early on, when it
-# acts almost at random; values outside still count, in the edge bins. Here are the speeds of a
-# random policy over 200 episodes:
+# Each dimension needs a range. For position and angle, take the limits where the episode ends:
+# ±2.4 m and ±0.21 rad. The two speeds have no bounds. Their range should hold the speeds the
+# agent meets, which are largest early on, when it acts almost at random. Values outside fall
+# into the edge bins. Here are the speeds of the 200 random episodes.
 
 # %%
 # NBVAL_CHECK_OUTPUT
-rng = np.random.default_rng(0)
-seen = []
-for episode in range(200):
-    observation, _ = raw.reset(seed=10_000 + episode)
-    done = False
-    while not done:
-        seen.append(observation)
-        observation, _, terminated, truncated, _ = raw.step(int(rng.integers(2)))
-        done = terminated or truncated
-speeds = np.abs(np.array(seen)[:, [1, 3]])
+speeds = np.abs(seen[:, [1, 3]])
 for name, column in zip(("cart velocity", "angular velocity"), speeds.T):
     print(f"{name:17} 99th percentile {np.quantile(column, 0.99):.2f}, largest {column.max():.2f}, "
           f"within ±2: {np.mean(column <= 2):.1%} of {len(column):,} observations")
 print("the course's ranges:", CARTPOLE_RANGES)
 
+# %%
+# Figure: Histograms of the cart velocity and the angular velocity over 4,315 observations of random pushes, with the chosen range from -2 to 2 shaded: it holds all cart velocities and 98.8 % of angular velocities.
+fig, axes = plt.subplots(1, 2, figsize=(10, 3.5), layout="constrained")
+for ax, dim, name in zip(axes, (1, 3), ("cart velocity (m/s)", "angular velocity (rad/s)")):
+    plot_observed_range(ax, seen[:, dim], CARTPOLE_RANGES[dim], name)
+plt.show()
+
 # %% [markdown]
-# So ±2 for both speeds: it holds more than 98 % of what a random policy meets, and a wider
-# range would make every bin coarser near 0, where a balancing agent spends its time. One
-# observation and its cell, with 6 bins for the angle and 3 for the angular velocity:
+# So ±2 for both speeds: it holds over 98 % of what random pushes meet. A wider range would
+# make every bin coarser near 0, where a balancing agent spends its time. Here is one
+# observation and its cell, with 6 bins for the angle and 3 for the angular velocity.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -118,14 +151,22 @@ print("bin of each dimension:", binned.bin_indices(binned.unwrapped.state).tolis
       "of", binned.observation_space.n)
 print("angle bin edges:", np.round(binned.edges(2), 3).tolist())
 
+# %%
+# Figure: The plane of pole angle against angular velocity cut into 6 by 3 bins numbered cell 0 to 17, with the observations of 200 random episodes as dots and the first episode as a line.
+fig, ax = plt.subplots(figsize=(9, 5.5), layout="constrained")
+plot_bins_plane(ax, binned, seen, trajectory=first_episode)
+plt.show()
+
 # %% [markdown]
+# All dots in one box share one row of the table. The line is one episode, drifting out as the
+# pole falls.
+#
 # ## What to compare with
 #
-# Every policy below is judged the same way: 100 greedy episodes, reset with the seeds 0 to
-# 99, reporting the mean return with a 95 % [confidence interval](glossary.ipynb#confidence-interval)
-# (mean ± 1.96 standard deviations / √100; the episodes are independent). Two baselines:
-# pushing the same way every time (what a table of zeros does, since ties go to action 0), and
-# pushing at random.
+# Every policy is judged on 100 greedy episodes, reset with the seeds 0 to 99. We report the
+# mean return with a 95 % [confidence interval](glossary.ipynb#confidence-interval): mean ±
+# 1.96 standard deviations / √100. Two baselines: always pushing left (a table of zeros, whose
+# ties go to action 0), and pushing at random.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -147,18 +188,17 @@ for seed in SEEDS:
         _, reward, terminated, truncated, _ = raw.step(int(rng.integers(2)))
         total, done = total + reward, terminated or truncated
     random_returns.append(total)
+at_random = (np.mean(random_returns), np.std(random_returns))
 print("always push left:", interval(*always_left))
-print("push at random:  ", interval(np.mean(random_returns), np.std(random_returns)))
+print("push at random:  ", interval(*at_random))
 print("reward_threshold:", raw.spec.reward_threshold)
 
 # %% [markdown]
 # ## Q-learning on the binned world: how many bins?
 #
-# The same Q-learning as on every earlier world, through `env.step` (CartPole has no
-# transition table, so `train_many` cannot step it): 1,000 episodes, $\alpha = 0.1$,
-# $\gamma = 0.99$, epsilon decaying from 1 to 0.01. First the plainest choice, the same number
-# of bins in every dimension. The wrapper counts how often each cell is seen (`visits`), so we
-# also see how much of the table training reached.
+# This is the same Q-learning as before: 1,000 episodes, $\alpha = 0.1$, $\gamma = 0.99$,
+# epsilon decaying from 1 to 0.01. First, the same number of bins in every dimension. The
+# wrapper counts how often each cell is seen (`visits`).
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -187,33 +227,22 @@ print("seconds to train 1,000 episodes:",
       ", ".join(f"{n} bins {seconds:.1f} s" for n, (_, _, _, seconds) in same.items()))
 
 # %% [markdown]
-# One cell is one row: the table can only learn one action for every situation, and pushing
-# one way topples the pole in about 9 steps. Two bins a dimension (16 cells) do much better;
-# four (256 cells) better still. But eight (4,096 cells) do worse again: most of the table was
-# never seen during training. A cell learns only from its own visits, so a fine table needs far
-# more episodes before its cells know anything. The state-visit histogram shows it:
+# One cell learns one action for every situation: the pole falls in about 9 steps. Two bins a
+# dimension (16 cells) do much better, and four (256 cells) better still. But eight (4,096
+# cells) do worse again. A cell learns only from its own visits, and most of these cells were
+# never seen. The state-visit histogram shows it.
 
 # %%
-bands = [(0, 1, "never"), (1, 10, "1-9"), (10, 100, "10-99"), (100, 1_000, "100-999"),
-         (1_000, 10_000, "1,000-9,999"), (10_000, np.inf, "10,000+")]
+# Figure: Grouped bars of the share of a table's cells seen never, 1-9, 10-99, 100-999, 1,000-9,999 and 10,000 or more times in training, for 2, 4 and 8 bins a dimension: most of the 4,096 cells of 8 bins are never seen.
 fig, ax = plt.subplots(figsize=(9, 4), layout="constrained")
-for k, n in enumerate((2, 4, 8)):
-    visits = same[n][0].visits
-    shares = [100 * np.mean((visits >= low) & (visits < high)) for low, high, _ in bands]
-    ax.bar(np.arange(len(bands)) + (k - 1) * 0.27, shares, width=0.27,
-           label=f"{n} bins a dimension ({visits.size:,} cells)")
-ax.set_xticks(range(len(bands)), [label for _, _, label in bands])
-ax.set(xlabel="times a cell was seen during 1,000 training episodes", ylabel="% of the table's cells",
-       title="state-visit histogram: how often training saw each cell")
-ax.grid(alpha=0.3, axis="y")
-ax.legend()
+plot_visit_histogram(ax, {f"{n} bins a dimension": same[n][0].visits for n in (2, 4, 8)})
 plt.show()
 
 # %% [markdown]
 # ## Too few bins: one cell, two different needs
 #
-# Uniform bins spend as many bins on the cart as on the pole. What does the pole need? Keep
-# only the angle, 6 bins; only the angular velocity, 3 bins; or both:
+# Uniform bins spend as many bins on the cart as on the pole. What does the pole need? Keep only
+# the angle, in 6 bins; only the angular velocity, in 3; or both.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -226,65 +255,153 @@ print("seconds to train 1,000 episodes:",
       ", ".join(f"{bins} {seconds:.1f} s" for bins, (_, _, _, seconds) in where.items()))
 
 # %% [markdown]
-# With the angle alone the agent balances for about 40 steps, not 500. A cell that only knows
-# "leaning a little to the right" holds two situations that need opposite pushes: a pole still
-# falling to the right (push right, to get under it) and a pole already swinging back to the
-# left (push left, or it overshoots). Only the angular velocity tells them apart, and with it
-# the same 6 angle bins, in 18 cells, hold the pole up for all 500 steps of every evaluation
-# episode: only two cells more than the 16 of two bins a dimension, but spent where they
-# matter. (Barto,
-# Sutton and Anderson's 1983 cart-pole learner also cut the state into uneven "boxes", 162 of
-# them.)
+# With the angle alone the agent balances for about 40 steps, not 500. A cell that knows only
+# "leaning a little to the right" holds two situations. A pole still falling right needs a push
+# right, to get the cart under it. A pole already swinging back needs a push left, or it
+# overshoots. Only the angular velocity tells them apart. Watch the pole's angle in one greedy
+# episode of each table.
+
+# %%
+# Figure: The pole angle over one greedy episode from seed 0: with 6 angle bins alone it swings wider and wider and falls past the 12-degree line after about 40 steps; with 6 angle and 3 speed bins it stays near upright for all 500 steps.
+def greedy_angles(bins, Qtable, seed=0):
+    """The pole's angle at every step of one greedy episode on CartPole cut into `bins`."""
+    env = make_env("CartPole-v1", bins=bins)
+    cell, _ = env.reset(seed=seed)
+    angles, done = [env.unwrapped.state[2]], False
+    while not done:
+        cell, _, terminated, truncated, _ = env.step(int(np.argmax(Qtable[cell])))
+        angles.append(env.unwrapped.state[2])
+        done = terminated or truncated
+    return angles
+
+
+fig, ax = plt.subplots(figsize=(9, 4), layout="constrained")
+episodes_of = {f"bins {bins}": greedy_angles(bins, where[bins][1].Qtable)
+               for bins in ((1, 1, 6, 1), (1, 1, 6, 3))}
+plot_traces(ax, episodes_of, limit=cartpole.theta_threshold_radians)
+plt.show()
+
+# %% [markdown]
+# With the angle alone, each swing is wider than the last, until the pole falls. With the
+# speed, 18 cells hold the pole up for all 500 steps of every episode: two cells more than 16,
+# but spent where they matter. Here is what the 18-cell table learned.
+
+# %%
+# Figure: The 6 by 3 grid of pole angle against angular velocity, each cell coloured by the action the 18-cell table learned, push left or push right, with how often training saw it: it pushes right where the pole falls to the right.
+fig, ax = plt.subplots(figsize=(9, 4.5), layout="constrained")
+plot_binned_policy(ax, where[(1, 1, 6, 3)][0], where[(1, 1, 6, 3)][1].Qtable)
+plt.show()
+
+# %%
+# NBVAL_CHECK_OUTPUT
+table = where[(1, 1, 6, 3)][1].Qtable
+print("greedy push per cell; rows: angular velocity, high to low; columns: angle, left to right")
+for speed_bin in (2, 1, 0):  # the cell number is angle bin * 3 + speed bin
+    print("  ".join("right" if table[angle * 3 + speed_bin].argmax() == 1 else "left "
+                    for angle in range(6)))
+
+# %% [markdown]
+# In the top row the pole swings to the right, and the table pushes right in 4 of 6 cells. In
+# the bottom row it swings to the left, and the table pushes left in all 6. So, mostly, the
+# table pushes the cart the way the pole is going.
 #
 # ## The honest result
 #
-# A greedy score of 500 on all 100 seeds is a statement about one trained table. The interval
-# has zero width, because every episode reached the cap, and says nothing about training
-# luck. So we train the 18-cell table again with two more seeds:
+# A score of 500 on all 100 seeds is a statement about one trained table. Its interval has zero
+# width, and says nothing about training luck. So we train two more tables, with other seeds.
 
 # %%
 # NBVAL_CHECK_OUTPUT
 results = {0: where[(1, 1, 6, 3)][2]}
 for seed in (1, 2):
     results[seed] = run((1, 1, 6, 3), settings.replace(seed=seed))[2]
-print(f"random policy:             {interval(np.mean(random_returns), np.std(random_returns))}")
+print(f"random policy:             {interval(*at_random)}")
 for seed, score in results.items():
     print(f"18 cells, training seed {seed}: {interval(*score)}")
 print(f"reward_threshold:          {raw.spec.reward_threshold}")
 
+# %%
+# Figure: Dot plot of the greedy score with its 95 % interval for every table trained here, from 1 to 8 bins a dimension and the three choices of angle and speed bins, against random pushing and the reward threshold of 475.
+scores = {f"{n} bin{'s' * (n > 1)} a dimension ({n ** 4:,} cell{'s' * (n > 1)})": same[n][2] for n in same}
+scores |= {f"bins {bins} ({env.observation_space.n} cells)": score
+           for bins, (env, _, score, _) in where.items()}
+scores |= {f"18 cells, training seed {seed}": results[seed] for seed in (1, 2)}
+fig, ax = plt.subplots(figsize=(10, 4.5), layout="constrained")
+plot_scores(ax, scores, len(SEEDS), {"reward_threshold": raw.spec.reward_threshold,
+                                     "pushing at random": round(at_random[0], 1)})
+plt.show()
+
 # %% [markdown]
-# Each of the three training seeds gives a table whose greedy policy keeps the pole up for the
-# full 500 steps on all 100 evaluation seeds: above the threshold of 475, against about 21 for
-# random pushing. That is a real result within what was measured, and its limits are just as
-# real: three training seeds, and evaluation starts drawn the way CartPole draws them (small
-# random values near upright). Pushed harder, by another start or a longer episode, the
-# coarse table may not hold.
+# All three tables keep the pole up for the full 500 steps on all 100 seeds: above the threshold
+# of 475, against about 21 for random pushes. The limits are just as real: three training
+# seeds, and starts near upright, as CartPole draws them. Pushed harder, the coarse table may
+# not hold.
 #
 # ## Why tables end here
 #
 # The table has one row per cell, and the cells multiply: $b$ bins in each of $d$ dimensions
-# make $b^d$ rows, and each row must be visited often enough to learn its values.
+# make $b^d$ rows. Each row must be visited often enough to learn its values.
 
 # %%
 # NBVAL_CHECK_OUTPUT
-for d, world in [(4, "CartPole"), (6, "Acrobot"), (8, "LunarLander"), (14, "a 7-joint arm: angle and speed of each")]:
+worlds = {"CartPole": 4, "Acrobot": 6, "LunarLander": 8, "a 7-joint arm: angle and speed of each": 14}
+for world, d in worlds.items():
     print(f"{d:2} dimensions ({world}): with 6 bins each, {6 ** d:.3g} cells")
 
+# %%
+# Figure: Log-scale plot of the number of cells, b to the power d, against the number of dimensions from 1 to 14, for 2, 6 and 10 bins a dimension, with CartPole, Acrobot, LunarLander and a 7-joint arm marked and the largest table make_env allows.
+fig, ax = plt.subplots(figsize=(9, 4.5), layout="constrained")
+plot_cells_against_dimensions(ax, worlds={name.split(":")[0]: d for name, d in worlds.items()},
+                              cap=MAX_CELLS)
+plt.show()
+
 # %% [markdown]
-# Four dimensions were fine. A robot with a few dozen joint angles and speeds, or a game seen
-# as pixels, is far beyond any table, and beyond any number of episodes that could visit each
-# cell. Worse, a table never generalises: learning that a pole leaning 5.1 degrees needs a push
-# right teaches it nothing about 5.2 degrees in the next bin.
+# Four dimensions were fine. A robot with dozens of joint angles and speeds, or a game seen as
+# pixels, is far beyond any table. Worse, a table never generalises: learning that 5.1 degrees
+# needs a push right teaches it nothing about 5.2 degrees, in the next bin.
+#
+# ## What replaces the table: DQN
 #
 # [Function approximation](glossary.ipynb#function-approximation) replaces the table with a
-# function of a few parameters, $Q(s, a; \theta)$, which takes the raw observation and is
-# trained so that similar states get similar values: what is learned in one state carries
-# over to its neighbours. With a neural network as the function, Q-learning becomes
-# [DQN](glossary.ipynb#dqn): the same TD target $r + \gamma \max_{a'} Q(s', a')$, with the
-# update moving the network's parameters instead of one cell (Mnih et al., 2015). Its max over
-# noisy network outputs overestimates exactly as chapter 10's table did, and
-# [Double DQN](glossary.ipynb#double-dqn) is chapter 10's cure with networks: one network picks
-# the next action, the other values it.
+# function $Q(s, a; \theta)$ of the raw observation. Its parameters $\theta$ are the numbers
+# that training adjusts. It need not have fewer numbers than a table.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+layers = [4, 64, 64, 2]  # CartPole's 4 numbers in, one value per action out, two hidden layers
+parameters = sum((n_in + 1) * n_out for n_in, n_out in zip(layers, layers[1:]))  # weights and biases
+print(f"a network with two hidden layers of 64 units: {parameters:,} parameters")
+print(f"the 18-cell table: {18 * 2} numbers; 6 bins in all 4 dimensions: {6 ** 4 * 2:,} numbers")
+
+# %% [markdown]
+# This small network has 4,610 parameters, more than the 2,592 numbers of a 6-bin table. What
+# it buys is sharing. In a table each number belongs to one cell. In a network every parameter
+# takes part in the value of every state. So what is learned at 5.1 degrees carries over to 5.2.
+#
+# With a neural network, Q-learning becomes [DQN](glossary.ipynb#dqn) (Mnih et al., 2015). The
+# target is still $r + \gamma \max_{a'} Q(s', a')$, but the update moves the parameters instead
+# of one cell. Two more parts keep that learning steady.
+
+# %%
+# Figure: Diagram of DQN: each step of CartPole is stored in a replay memory; the network learns from a random handful of stored steps, against targets from a frozen target network, and acts epsilon-greedily.
+fig, ax = plt.subplots(figsize=(10, 4), layout="constrained")
+draw_dqn(ax)
+plt.show()
+
+# %% [markdown]
+# **Experience replay.** The agent keeps its recent steps, each as
+# $(s, a, r, s', \text{terminated})$, in a *replay memory*. Each update learns from a small
+# random handful of them, not from the latest step alone. So every step is used many times. And
+# one update mixes many moments, instead of a run of similar states that would all pull the
+# network the same way. In the paper the memory held the last million steps, and each update
+# used 32.
+#
+# **The target network** $Q^-$ is a frozen copy of the network that computes the targets. It is
+# refreshed only every so many updates, so that an update does not move its own target.
+#
+# A max over noisy network outputs overestimates, as chapter 10's max did.
+# [Double DQN](glossary.ipynb#double-dqn) is chapter 10's cure: the network being trained picks
+# the next action, and the target network values it.
 
 # %%
 print(f"this notebook ran in {time.perf_counter() - notebook_start:.0f} s here")
@@ -293,29 +410,25 @@ print(f"this notebook ran in {time.perf_counter() - notebook_start:.0f} s here")
 # ## Recap
 #
 # - A Q-table needs a finite list of states; continuous observations can be cut into bins.
-# - Ranges matter: the episode's own limits for position and angle, measured speeds for the
-#   velocities, edge bins for the rest.
 # - Too few bins merge states that need different actions; too many leave most cells unseen.
-#   Bins spent on what matters (the pole's angle and its speed) beat more bins everywhere.
-# - Report the mean of many greedy episodes on fixed seeds, with an interval, against a
-#   random policy and the threshold, and say what the interval does not cover.
-# - Tables grow exponentially with the number of dimensions; function approximation (DQN,
-#   Double DQN) is what takes over.
+#   Bins where they matter beat more bins everywhere.
+# - Report many greedy episodes on fixed seeds, with an interval, and say what it does not cover.
+# - Tables grow exponentially with the dimensions. A network shares what it learns; DQN adds a
+#   replay memory and a target network.
 #
 # ## Try this
 #
-# 1. Run `run(4, settings.replace(n_training_episodes=3_000))`. Look at the greedy score and the
-#    share of cells seen: do more episodes rescue the finer table? (No: more of its cells are
-#    seen, 57 % instead of 47 %, but the score falls to about 189, from 221. Three times the
-#    training does not make up for cells cut in the wrong places.)
-# 2. Make the speed range narrow: wrap `gym.make("CartPole-v1")` yourself with
+# 1. Predict first: do more episodes rescue 4 bins a dimension? Run
+#    `run(4, settings.replace(n_training_episodes=3_000))` and look at the score and the cells
+#    seen. You should see 57 % of cells seen instead of 47 %, yet a score of about 189 instead
+#    of 221.
+# 2. Narrow the speed ranges: wrap `gym.make("CartPole-v1")` in
 #    `qlearn_helpers.binning.BinObservation(env, (1, 1, 6, 3), [(-2.4, 2.4), (-0.5, 0.5),
-#    (-0.21, 0.21), (-0.5, 0.5)])`, train on it and evaluate it as `run` does. Look for whether
-#    the score changes when the middle speed bin shrinks from ±0.67 to ±0.17 rad/s. (It does
-#    not: 500 on every seed again.)
-# 3. Try `(3, 3, 6, 3)`, Barto, Sutton and Anderson's 162 boxes, in uniform bins. Look at how
-#    many of its cells training sees, and at its score after 1,000 episodes. (44 % of the 162
-#    cells; about 132, far below the 18 cells that spend nothing on the cart.)
+#    (-0.21, 0.21), (-0.5, 0.5)])`, then train and evaluate it as `run` does. Look at the score
+#    when the middle speed bin shrinks from ±0.67 to ±0.17 rad/s. It stays at 500.
+# 3. Try `(3, 3, 6, 3)`: the 162 "boxes" of Barto, Sutton and Anderson's 1983 learner, here in
+#    uniform bins. Look at the cells seen and the score. You should see 44 % seen and a score of
+#    about 132, far below the 18 cells.
 #
 # ## Check yourself
 
@@ -330,76 +443,86 @@ quiz("12_cartpole_bins")
 #
 # **1. Why does `make_env` refuse CartPole-v1 unless it is binned?**
 #
-# - (a) CartPole has no reward.
-# - (b) Its observations are four real numbers: there is no finite list of states to give a row each.
-# - (c) CartPole has too many actions.
+# - (a) Its episodes never end.
+# - (b) Its observations are four real numbers, not a list of states.
+# - (c) Its actions are continuous.
+# - (d) It pays no reward until the episode ends, too late for a table.
 #
 # <details><summary>Answer</summary>
 #
-# **(b) Its observations are four real numbers: there is no finite list of states to give a row each.** A Q-table needs Discrete observations; bins turn each observation into one of finitely many cells.
+# **(b) Its observations are four real numbers, not a list of states.** A Q-table needs one row per state. Bins turn each observation into one of finitely many cells.
 #
-# - Not (a): It pays +1 for every step the pole stays up.
-# - Not (c): It has two: push left or push right.
+# - Not (a): They end when the pole falls or the cart leaves the track, and are cut after 500 steps.
+# - Not (c): They are not: there are two, push left and push right.
+# - Not (d): It pays +1 for every step the pole stays up.
 #
 # </details>
 #
-# **2. With 6 angle bins alone the agent balances about 40 steps; adding 3 angular-speed bins reaches 500. Why?**
+# **2. Predict before you run the cell: 6 angle bins alone balance for about 40 steps. What do 6 angle bins and 3 angular-velocity bins (18 cells) score?**
 #
-# - (a) The speed bins make training longer.
-# - (b) A pole still falling and a pole already swinging back can share an angle bin, and they need opposite pushes.
-# - (c) More cells always help.
+# - (a) About 60: a little better.
+# - (b) Worse: three times the cells need three times the training.
+# - (c) 500 in every episode.
+# - (d) About 40, as before.
 #
 # <details><summary>Answer</summary>
 #
-# **(b) A pole still falling and a pole already swinging back can share an angle bin, and they need opposite pushes.** Only the angular speed tells them apart, so the table can give them different actions.
+# **(c) 500 in every episode.** The speed tells a pole still falling from one swinging back. They need opposite pushes, and now they get them.
 #
-# - Not (a): Episodes get longer because the pole stays up; the cells are what changed.
-# - Not (c): Uniform 8 bins a dimension, 4,096 cells, did worse than 4.
+# - Not (a): The speed is not a detail here. It decides the push, so the score jumps to the cap.
+# - Not (b): 18 cells are still few. Training sees each of them at least 192 times.
+# - Not (d): The angle alone cannot tell the two apart; the speed can, and that changes everything.
 #
 # </details>
 #
-# **3. Why did 8 bins a dimension (4,096 cells) learn less in 1,000 episodes than 4 (256 cells)?**
+# **3. Why did 8 bins a dimension (4,096 cells) score worse after 1,000 episodes than 4 bins (256 cells)?**
 #
-# - (a) The velocity ranges are wrong for 8 bins.
-# - (b) Most cells were never seen in training, and a cell learns only from its own visits.
-# - (c) Fine bins lose information.
+# - (a) The speed ranges of ±2 are too narrow for as many as 8 bins.
+# - (b) A table with more rows takes smaller steps when it updates its values.
+# - (c) Most cells were never seen, and a cell learns only from its visits.
+# - (d) Fine bins lose information about the pole.
 #
 # <details><summary>Answer</summary>
 #
-# **(b) Most cells were never seen in training, and a cell learns only from its own visits.** The state-visit histogram shows most of the 4,096 cells at 0.
+# **(c) Most cells were never seen, and a cell learns only from its visits.** The state-visit histogram shows it: only 6.6 % of the 4,096 cells were ever seen.
 #
-# - Not (a): The ranges are the same for every bin count.
-# - Not (c): They keep more of it; the trouble is learning every cell.
+# - Not (a): The ranges are the same for every bin count, and 4 bins did well with them.
+# - Not (b): The step size is 0.1 in every table. Only the visits per cell change.
+# - Not (d): They keep more of it. The trouble is learning every cell.
 #
 # </details>
 #
-# **4. Every one of 100 greedy episodes scored 500, so the interval is [500, 500]. What does it not tell you?**
+# **4. All 100 greedy episodes scored 500, so the interval is [500, 500]. What does it not tell you?**
 #
-# - (a) How much training luck there was: it is one trained table, so we trained with more seeds.
-# - (b) Whether the mean is above the threshold.
-# - (c) Whether the evaluation used fixed seeds.
+# - (a) Whether the mean is above the threshold.
+# - (b) Whether the evaluation used fixed seeds.
+# - (c) Nothing: a zero-width interval leaves no room for any doubt.
+# - (d) How much the score depends on the training seed.
 #
 # <details><summary>Answer</summary>
 #
-# **(a) How much training luck there was: it is one trained table, so we trained with more seeds.** The interval covers the evaluation episodes, not the training run.
+# **(d) How much the score depends on the training seed.** The interval covers evaluation episodes of one trained table, so we trained two more.
 #
-# - Not (b): It is: 500 against 475.
-# - Not (c): It did: seeds 0 to 99, the same for every table.
+# - Not (a): It tells you that: 500 against 475.
+# - Not (b): It did: seeds 0 to 99, the same for every table.
+# - Not (c): It leaves none about these 100 starts and this one table. Other training seeds could give other tables.
 #
 # </details>
 #
-# **5. How does DQN get past the table?**
+# **5. In DQN, what is the replay memory for?**
 #
-# - (a) It stops using a TD target.
-# - (b) It computes Q(s, a) with a neural network from the raw observation, so similar states share what is learned.
-# - (c) It uses finer bins.
+# - (a) It holds the frozen values that the targets are computed from.
+# - (b) It adds a row for each new state, so the table can grow.
+# - (c) Each update learns from a random handful of stored steps.
+# - (d) It keeps the best episodes, for the agent to copy.
 #
 # <details><summary>Answer</summary>
 #
-# **(b) It computes Q(s, a) with a neural network from the raw observation, so similar states share what is learned.** Its TD target is still Q-learning's; the update moves the network's parameters.
+# **(c) Each update learns from a random handful of stored steps.** So each step is used many times, and one update mixes many moments instead of a run of similar states.
 #
-# - Not (a): It keeps Q-learning's target, with a target network.
-# - Not (c): Finer bins make the table grow as b to the power d.
+# - Not (a): That is the target network. The memory holds steps, not values.
+# - Not (b): There is no table: the network computes Q(s, a) from s.
+# - Not (d): It keeps every recent step, good or bad. DQN still learns from TD targets.
 #
 # </details>
 #
@@ -409,8 +532,10 @@ quiz("12_cartpole_bins")
 # ## Your turn
 #
 # This is the last chapter, and it has no exercise: the next step is a network instead of a
-# table. Before you take it, bin another world: `make_env("MountainCar-v0", bins=(20, 20))`
-# works at once (its two observations have bounds), and `train` runs on it as on CartPole. Its
-# reward is -1 a step until the car reaches the flag, so a table of zeros starts optimistic
-# (chapter 3): find out whether that explores enough to get there. Then the [glossary](glossary.ipynb) has every term of the course in one place,
-# and [chapter 10](10_double_q_learning.ipynb) the idea that Double DQN is built on.
+# table. Before you take it, bin another world. `make_env("MountainCar-v0", bins=(20, 20))`
+# works at once, because its two observations have bounds, and `train` runs on it as on
+# CartPole. Its reward is -1 a step until the car reaches the flag, so a table of zeros starts
+# optimistic (chapter 3). Find out whether that explores enough to get there.
+#
+# Then the [glossary](glossary.ipynb) has every term of the course in one place, and
+# [chapter 10](10_double_q_learning.ipynb) the idea that Double DQN is built on.

@@ -18,18 +18,19 @@ if "google.colab" in sys.modules:
 # # Exercise 10 — The Double Q-learning update
 #
 # Q-learning's target takes the **max** over the next state's estimates. When those estimates
-# are noisy, the max picks the one that happens to be too high, so the target is biased upwards
-# (maximization bias, Sutton & Barto, 2nd ed., 2018, section 6.7). Double Q-learning keeps two
-# tables: table A **chooses** the best next action, table B **says what it is worth**:
+# are noisy, the max picks the one that happens to be too high. So the target is biased upwards:
+# [maximization bias](../notebooks/glossary.ipynb#maximization-bias) (Sutton & Barto, 2nd ed.,
+# 2018, section 6.7). Double Q-learning keeps two tables. Table A **picks** the best next
+# action; table B **says what it is worth**:
 #
 # $$Q_A(s, a) \leftarrow Q_A(s, a) + \alpha\,\big(r + \gamma\, Q_B\big(s', \arg\max_{a'} Q_A(s', a')\big) - Q_A(s, a)\big)$$
 #
 # with the future term dropped when `terminated`. Write
 # `double_q_learning_update(Qtable_a, Qtable_b, state, action, reward, new_state, terminated,
-# learning_rate, discount_factor)`: change `Qtable_a[state, action]` **in place** (and nothing
-# else) and **return the TD error**. `np.argmax` breaks ties towards the lowest action, as the
-# package does. You do not swap the tables yourself: the training loop flips a fair coin at
-# every step to decide which table plays A.
+# learning_rate, discount_factor)`. It changes `Qtable_a[state, action]` **in place**, and
+# nothing else. It **returns the TD error**. Break ties towards the lowest action, as
+# `np.argmax` and the package do. You do not swap the tables yourself: the training loop flips
+# a fair coin at every step to decide which table plays A.
 
 # %%
 import numpy as np
@@ -61,15 +62,18 @@ for seed in range(1, 6):  # five more sets of cases, drawn from other seeds
 # %% [markdown]
 # ## Your rule against maximization bias
 #
-# The book's world (Example 6.7), `MaximizationBias-v0`: from A, *right* ends the episode with
-# reward 0; *left* leads to B, whose 10 actions all end it with a reward drawn around −0.1. Left
-# is worse on average, so an agent that knew the true values would go left only when exploring:
-# with epsilon 0.1 and two actions in A, 5 % of the time.
+# The book's world (Example 6.7) is `MaximizationBias-v0`. From A, *right* ends the episode with
+# reward 0. *Left* leads to B, whose 10 actions all end it with a reward drawn around −0.1. Left
+# is worse on average. So an agent that knew the true values would go left only when exploring.
 #
-# Below, 100 runs of 300 episodes each (epsilon 0.1, step size 0.1, no discount, as in the
-# book), with Q-learning and with Double Q-learning **using your function** (`update=`). An
-# episode of 2 steps went left. Ties go to the lowest action here, and left is action 0, so both
-# start out going left; chapter 10 draws the book's Figure 6.5, with random ties.
+# Below are 100 runs of 300 episodes each, with Q-learning and with Double Q-learning **using
+# your function** (`update=`). The settings are the book's: epsilon 0.1, step size 0.1, no
+# discount. An episode of 2 steps went left.
+#
+# One difference from chapter 10: `train` explores among all 10 of the world's actions, also in
+# A, where actions 1 to 9 all do what *right* does. So a random move goes left only 1 time in
+# 10, and exploring alone goes left 0.1 × 0.1 = **1 %** of the time, not 5 %. Ties go to the
+# lowest action, left, so both algorithms start out going left.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -84,8 +88,35 @@ for name, algorithm, update in [("Q-learning", "q_learning", None),
     print(f"{name}: left in {left[:, -100:].mean():.1%} of the last 100 episodes")
 
 # %% [markdown]
-# Q-learning still goes left far more often than the 5 % exploration explains (about 14 % of
-# the last 100 episodes): the max over B's ten noisy estimates makes left look better than it
-# is. Your Double Q-learning goes left less often, about 8 %, closer to the 5 %: the action one
-# table finds luckiest is valued by the other table, whose estimate of that action is not lucky
-# in the same way.
+# Q-learning still goes left in 6.0 % of the last 100 episodes, six times the 1 % that
+# exploring explains. The max over B's ten noisy estimates makes left look better than it is.
+# Your Double Q-learning goes left in 1.2 %, close to the 1 %. The action that one table finds
+# luckiest is valued by the other table, whose estimate of it is not lucky in the same way.
+
+# %% [markdown]
+# ## Why? A question in the style of Sutton & Barto
+#
+# Suppose that at some step both tables hold exactly the same numbers, $Q_A = Q_B$. What target
+# does your update compute then? And what does that tell you about why the coin gives each
+# sample to **one** table only, never to both?
+#
+# <details><summary>A model answer (try it yourself first)</summary>
+#
+# With $Q_A = Q_B$, B's value of A's pick is A's own best value:
+#
+# $$Q_Big(s', rg\max_{a'} Q_A(s', a')ig) = Q_Aig(s', rg\max_{a'} Q_A(s', a')ig) = \max_{a'} Q_A(s', a').$$
+#
+# That is Q-learning's target, with its maximization bias: the table that picks also values.
+# So Double Q-learning helps only while the two tables differ. They differ because each sample
+# updates just one of them, so each table's noise is its own. If every sample updated both
+# tables, two tables that start equal would get the same targets and stay equal forever. That
+# would be Q-learning, bias included. Both tables start at 0, so the first targets are
+# Q-learning's; the tables come apart as the coin hands them different rewards.
+#
+# You can check the first part on your function. Make a random table,
+# `q = np.random.default_rng(0).normal(size=(3, 4))`, and compare
+# `double_q_learning_update(q.copy(), q.copy(), 0, 1, 0.0, 2, False, 1.0, 1.0)` with
+# `q_learning_update(q.copy(), 0, 1, 0.0, 2, False, 1.0, 1.0)` from `qlearn_helpers.tabular`.
+# Both return the same TD error, 0.1734.
+#
+# </details>

@@ -248,7 +248,8 @@ plt.show()
 # NBVAL_CHECK_OUTPUT
 where = {bins: run(bins) for bins in ((1, 1, 6, 1), (1, 1, 1, 3), (1, 1, 6, 3))}
 for bins, (env, result, score, seconds) in where.items():
-    print(f"bins {bins}: {env.observation_space.n:2} cells; greedy {interval(*score)}")
+    print(f"bins {bins}: {env.observation_space.n:2} cells, each seen at least {env.visits.min():,} times; "
+          f"greedy {interval(*score)}")
 
 # %%
 print("seconds to train 1,000 episodes:",

@@ -18,73 +18,117 @@ if "google.colab" in sys.modules:
 # # Chapter 5 — The update rule and the training loop
 #
 # **In this chapter you will**
-# - Build the temporal-difference (TD) target and error of Q-learning.
-# - Work one update by hand, on real numbers, and check it against the code.
+# - See how one step of experience changes one value of the Q-table.
+# - Read Q-learning as a boxed algorithm, and work one update by hand.
 # - See that only `terminated` drops the future: a `truncated` step still bootstraps.
+# - Watch a Q-table fill in over the first episodes of training.
 # - Meet the Bellman optimality equation, which value iteration solves exactly.
-# - Read the package's training loop, run it, and compare it with the one you write.
 
 # %%
-import inspect
-
+import gymnasium as gym
+import matplotlib.pyplot as plt
 import numpy as np
 from gymnasium.wrappers import TimeLimit
 
 from qlearn_helpers import Config, initialize_q_table, make_env, q_learning_update, train, transition_table
 from qlearn_helpers.course.oracle import bellman_q, value_iteration
+from qlearn_helpers.course.plots import (
+    cell_roles,
+    plot_q_table,
+    plot_schedule_and_returns,
+    plot_state_values,
+    plot_table_filling,
+    plot_td_update,
+    snapshot_tables,
+)
 
 # %% [markdown]
 # ## Learning from one step
 #
-# The agent is in state $s$, takes action $a$, receives reward $r$ and lands in $s'$. What was
-# that move worth? The reward it just got, plus the best it can expect from $s'$ on,
-# [*discounted*](glossary.ipynb#discount) by $\gamma$. That is the
-# [**TD target**](glossary.ipynb#td-target):
+# Chapter 4 learned a policy's values with TD(0): after each step, move $V(s)$ a little towards
+# $r + \gamma V(s')$. Q-learning does the same for $Q(s, a)$, with one change. It values the
+# next state by its *best* action.
+#
+# The agent in state $s$ takes action $a$, gets reward $r$ and lands in $s'$. That move was
+# worth the reward plus the best value in $s'$, times the [discount](glossary.ipynb#discount)
+# $\gamma$: the [**TD target**](glossary.ipynb#td-target).
 #
 # $$\text{target} = r + \gamma \max_{a'} Q(s', a')$$
 #
-# Using the table's own estimate of $s'$ inside the target is called
-# [*bootstrapping*](glossary.ipynb#bootstrapping). If the step ends the episode (`terminated`),
-# there is no future: the target is just $r$.
+# Using the table's own guess for $s'$ is [*bootstrapping*](glossary.ipynb#bootstrapping).
+# "TD" means *temporal difference*: the difference between two guesses one step apart.
 #
-# The [**TD error**](glossary.ipynb#td-error) is how far the current estimate is from that
-# target, and the update moves the estimate a fraction $\alpha$ (the
-# [*step size*](glossary.ipynb#step-size), or learning rate) of the way:
+# The [**TD error**](glossary.ipynb#td-error) $\delta$ is the target minus the current value.
+# The update moves the value a fraction $\alpha$ of the way: the
+# [*step size*](glossary.ipynb#step-size), or learning rate. A positive $\delta$ raises
+# $Q(s, a)$; a negative one lowers it.
 #
-# $$\delta = \text{target} - Q(s, a), \qquad Q(s, a) \leftarrow Q(s, a) + \alpha\,\delta$$
+# ## The algorithm
 #
-# A positive $\delta$ raises $Q(s, a)$ (the move was better than thought), a negative one
-# lowers it. `q_learning_update` builds the target, applies the step and returns $\delta$:
-
-# %%
-print(inspect.getsource(q_learning_update))
-
-# %% [markdown]
+# [Q-learning](glossary.ipynb#q-learning) in the style of Sutton & Barto (2018, §6.5), one
+# [episode](glossary.ipynb#episode) per pass of the outer loop. Exercise 5 asks you to write
+# it.
+#
+# ```text
+# Q-learning, as the course runs it
+# Input: step size α in (0, 1]; discount γ in [0, 1]; an epsilon schedule; a step cap max_steps
+# Initialise Q(s, a) = 0 for every state s and action a
+# Loop for each episode = 0, 1, 2, ...:
+#     ε ← decay_epsilon(episode)                  # chapter 3
+#     S ← env.reset()
+#     Loop up to max_steps times:
+#         A ← epsilon_greedy(Q, S, ε)              # chapter 3
+#         take action A; observe R, S', terminated, truncated
+#         future ← 0 if terminated else max_a Q(S', a)
+#         δ ← R + γ · future − Q(S, A)             # the TD error
+#         Q(S, A) ← Q(S, A) + α · δ
+#         S ← S'
+#         if terminated or truncated: end the episode
+# ```
+#
+# The update, as the code computes it:
+#
+# $$\delta = r + \gamma \cdot \underbrace{\big(0 \text{ if terminated, else } \max_{a'} Q(s', a')\big)}_{\text{future}} - Q(s, a), \qquad Q(s, a) \leftarrow Q(s, a) + \alpha\,\delta$$
+#
+# The package's `q_learning_update` does this one update and returns $\delta$.
+#
 # ## One update by hand
 #
-# Take the article's values, $\alpha = 0.7$ and $\gamma = 0.95$. Suppose the agent stands on
-# the start (36), where $Q(36, \text{up}) = -2$, goes up ($r = -1$) and lands on state 24,
-# whose row is $[-1, -2, -0.5, -3]$:
+# Take the article's $\alpha = 0.7$ and $\gamma = 0.95$. On the start, state 36,
+# $Q(36, \text{up}) = -2$. The agent goes up ($r = -1$) to state 24, whose row is
+# $[-1, -2, -0.5, -3]$ (up, right, down, left).
 #
-# - target $= -1 + 0.95 \times \max(-1, -2, -0.5, -3) = -1 + 0.95 \times (-0.5) = -1.475$
-# - TD error $\delta = -1.475 - (-2) = 0.525$
-# - new $Q(36, \text{up}) = -2 + 0.7 \times 0.525 = -1.6325$
+# - The target is $-1 + 0.95 \times \max(-1, -2, -0.5, -3) = -1 + 0.95 \times (-0.5) = -1.475$.
+# - The TD error is $\delta = -1.475 - (-2) = 0.525$.
+# - The new value is $Q(36, \text{up}) = -2 + 0.7 \times 0.525 = -1.6325$.
 
 # %%
 # NBVAL_CHECK_OUTPUT
 Qtable = initialize_q_table(48, 4)
 Qtable[36, 0] = -2.0
 Qtable[24] = [-1.0, -2.0, -0.5, -3.0]
+before = Qtable.copy()
 td_error = q_learning_update(Qtable, state=36, action=0, reward=-1, new_state=24, terminated=False,
                              learning_rate=0.7, discount_factor=0.95)
 print(f"TD error {td_error:.4f}, new Q(36, up) = {Qtable[36, 0]:.4f}")
 
 # %% [markdown]
+# The same update as a picture: the two rows it reads, and the step on a number line.
+
+# %%
+# Figure: The grid's cells 36 and 24 with each action's value as a triangle; a number line from the old value -2 to the target -1.475, with the step of 0.7 times 0.525 to -1.6325.
+plot_td_update(before, make_env(), state=36, action=0, reward=-1, new_state=24, learning_rate=0.7,
+               discount_factor=0.95)
+plt.show()
+
+# %% [markdown]
+# Only $Q(36, \text{up})$ changed, and only 70 % of the way: small steps average out noise.
+#
 # ## When the future is dropped: `terminated`, not `truncated`
 #
-# Take state 35, just above the goal, and the move *down* into the goal (action 2). The step
-# is `terminated`, so whatever is stored for the goal's row must not count. We put nonsense
-# there and compute the target from the update's own result, $\text{target} = Q_{\text{old}} + \delta$:
+# State 35 is just above the goal. Its move *down* (action 2) ends the episode: the step is
+# [`terminated`](glossary.ipynb#terminated), and there is no future. We put nonsense into the
+# goal's row; the target must not read it.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -94,10 +138,9 @@ td_error = q_learning_update(Qtable, 35, 2, -1, 47, True, 0.7, 0.95)
 print(f"terminated: target {old + td_error:.4f} = the reward alone, TD error {td_error:.4f}")
 
 # %% [markdown]
-# A [*truncated*](glossary.ipynb#truncated) step is different. The time limit cut the episode,
-# but the world would have gone on from $s'$, so its value still counts: the target still
-# bootstraps. That is why the training loop passes only `terminated` to the update. Here a
-# time limit of one step cuts the very first move, *up* from the start:
+# A [*truncated*](glossary.ipynb#truncated) step is different. A time limit cut the episode,
+# but the world would go on from $s'$. So the target still bootstraps, and the loop passes only
+# `terminated` to the update. Here a one-step time limit cuts the first move, *up*:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -112,87 +155,36 @@ td_error = q_learning_update(Qtable, state, 0, reward, new_state, terminated, 0.
 print(f"target {old + td_error:.2f}; by hand, -1 + 0.95 * max Q(24) = {-1 + 0.95 * Qtable[24].max():.2f}")
 
 # %% [markdown]
-# Had we dropped the future here, the agent would learn that going up from the start is worth
-# just -1, as if the world ended on state 24: a lie told by the time limit, not by the world.
+# Dropping the future would teach a lie: that *up* is worth −1, as if the world ended on 24.
 #
-# > **Theory: the [Bellman optimality equation](glossary.ipynb#bellman-optimality)** (Sutton & Barto, 2018, §3.6, eq. 3.20; value
-# > iteration §4.4)
-# >
-# > The [best values](glossary.ipynb#optimal-values) $Q^*$ satisfy, for every state and action,
-# >
-# > $$Q^*(s, a) = \sum_{s'} p(s' \mid s, a)\,\big[r + \gamma \max_{a'} Q^*(s', a')\big],$$
-# >
-# > with no future term after a terminal transition.
-# >
-# > *Intuition:* a move is worth what it pays now plus the best you can do from where it lands.
-# >
-# > Q-learning's target is the bracket for **one** sampled $s'$. When the model $p$ is known, as
-# > it is for every toy-text world (`env.unwrapped.P`), we can apply the whole right-hand side to
-# > a table again and again until nothing moves. That is [**value iteration**](glossary.ipynb#value-iteration), the course's
-# > oracle `value_iteration` (the exact answer the lessons compare with); `bellman_q` is the right-hand side:
+# ## The table fills in
+#
+# The package's `train(env, config)` runs the box. A `Config` holds the article's
+# [*hyperparameters*](glossary.ipynb#hyperparameter); we train 1,000 episodes.
+# `snapshot_tables` is `train` plus copies of the table along the way, for the pictures.
 
 # %%
-print(inspect.getsource(bellman_q))
-
-# %%
-# NBVAL_CHECK_OUTPUT
-env = make_env("CliffWalking-v1")
-Q_star, V_star = value_iteration(env, 0.95)
-residual = np.abs(bellman_q(transition_table(env), V_star, 0.95) - Q_star).max()
-print(f"Q*(36, up) = {Q_star[36, 0]:.4f}; one Q-learning target from Q*: "
-      f"-1 + 0.95 * max Q*(24) = {-1 + 0.95 * Q_star[24].max():.4f}")
-print("largest change when the equation is applied once more:", "below 1e-9" if residual < 1e-9 else residual)
-
-# %% [markdown]
-# On this deterministic cliff one sampled $s'$ is the whole sum, so a Q-learning target taken
-# from $Q^*$ gives $Q^*$ back: $Q^*$ is a fixed point of the update, and chapter 7 watches
-# training reach it.
-#
-# ## The training loop
-#
-# Training repeats that update at every step of many episodes:
-#
-# 1. at the start of each episode, compute epsilon with `decay_epsilon` and reset the world;
-# 2. choose an action epsilon-greedily, step, update $Q(s, a)$, move on to $s'$;
-# 3. stop the episode when it is `terminated` or `truncated` (after `max_steps`).
-#
-# Here is the package's `train`, the [Q-learning](glossary.ipynb#q-learning) loop the rest of
-# the course uses. Its [*hyperparameters*](glossary.ipynb#hyperparameter) come in a `Config`:
-
-# %%
-print(inspect.getsource(train))
-
-# %% [markdown]
-# It does the same Q-learning steps as the loop you write in exercise 5, with these
-# differences:
-#
-# - **The step cap.** It wraps the world in a `TimeLimit` of `max_steps`, so a long episode ends
-#   as `truncated` and `while not (terminated or truncated)` stops it. Your loop counts
-#   `for step in range(max_steps)` and breaks on `terminated or truncated`: the same episodes.
-# - **The next action.** `learn` (made by the algorithm's `learner`) returns the TD error *and*
-#   the next action, chosen epsilon-greedily in $s'$. Q-learning's update does not use it, but
-#   SARSA (chapter 7) must know its next action before it can update, and one loop serves every
-#   algorithm of the course. It also draws an action for the state an episode ends in, which
-#   is never taken, so with the same seed your loop and `train` draw different random numbers
-#   from the second episode on and learn slightly different tables.
-# - **Bookkeeping.** Gymnasium's `RecordEpisodeStatistics` adds up each episode's reward and
-#   length; the loop keeps every TD error and every episode's epsilon, shows a progress bar,
-#   and keeps what was learned if you press Ctrl-C. It also honours `initial_value`.
-#
-# Let's run it. While it runs, a progress bar counts the episodes per second; once it is done
-# the cell replaces the bar with a summary (a saved bar would show its first state, "0%").
-
-# %%
-from IPython.display import clear_output
-
 env = make_env("CliffWalking-v1")
 config = Config(n_training_episodes=1_000)  # the article's values, fewer episodes
-result = train(env, config)
-clear_output(wait=True)  # the bar gives way to the next line
-print(f"trained {len(result.episode_returns)} episodes, {len(result.training_error)} steps")
+shown = [1, 2, 3, 5, 10, 50]
+every_10 = range(0, config.n_training_episodes + 1, 10)
+result, tables = snapshot_tables(env, config, sorted({*every_10, *shown, *(n - 1 for n in shown)}))
 
 # %% [markdown]
-# The result keeps the table and the statistics of every episode:
+# The table after each of the first episodes, a triangle per action. An orange frame marks a
+# cell whose row changed in that episode.
+
+# %%
+# Figure: Six small grids of the Q-table after episodes 1, 2, 3, 5, 10 and 50: the negative values spread out from the start, and the moves into the cliff turn dark first.
+plot_table_filling(tables, env, shown)
+plt.show()
+
+# %% [markdown]
+# - Values change only where the agent went: after episode 1, a dozen cells near the start.
+# - The dark triangles are moves into the cliff. After one fall the value is already about
+#   $0.7 \times (-100) = -70$.
+# - An untried action keeps its 0, which looks better than any tried one (chapter 3's
+#   optimistic start).
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -202,11 +194,58 @@ print("last 5 episode rewards: ", result.episode_returns[-5:])
 print("epsilon at the end:", round(result.epsilons[-1], 3))
 
 # %% [markdown]
-# Early episodes run the full 99 steps and fall into the cliff again and again: -693 is 99
-# steps with 6 falls, $-93 - 6 \times 100$. By the end the agent still explores (epsilon is
-# about 0.6), so training rewards stay noisy — chapter 6
-# judges the *greedy* policy instead. Training is repeatable: the same [`seed`](glossary.ipynb#seed) gives the same
-# table.
+# Early episodes run all 99 steps: −693 is 93 steps of −1 and 6 falls of −100. Below, the
+# [epsilon](glossary.ipynb#epsilon-greedy) schedule sits beside the rewards and lengths.
+# Epsilon ends near 0.6: most steps are still random.
+
+# %%
+# Figure: Three panels over 1,000 episodes: epsilon falling from 1 to about 0.6; the reward per episode rising from about -1,000 towards -400; the length per episode falling from 99 steps.
+plot_schedule_and_returns(result, window=50)
+plt.show()
+
+# %% [markdown]
+# The start's row after every tenth episode, against the exact values $Q^*(36, \cdot)$ (dashed;
+# the next section computes them):
+
+# %%
+# NBVAL_CHECK_OUTPUT
+Q_star, V_star = value_iteration(env, config.discount_factor)
+episodes = list(every_10)
+start_row = np.array([tables[n][36] for n in episodes])
+for n in (10, 100, 1000):
+    print(f"after {n:4} episodes: Q(36, .) = {np.round(tables[n][36], 2)}")
+print(f"exact:                Q*(36, .) = {np.round(Q_star[36], 2)}")
+off = [n for n, row in zip(episodes, start_row) if np.abs(row - Q_star[36]).max() > 1e-6]
+print(f"the row is exact (to 1e-6) from episode {off[-1] + 10} on")
+
+# %%
+# Figure: The start's four action values over 1,000 episodes, each approaching its exact value (dashed lines): up, down and left near -10 in one panel, right near -109 in the other.
+fig, axes = plt.subplots(1, 2, figsize=(12, 3.6), layout="constrained")
+for a, name in enumerate(["up", "right", "down", "left"]):
+    ax = axes[1] if name == "right" else axes[0]
+    line, = ax.plot(episodes, start_row[:, a], color=f"C{a}", label=f"Q(36, {name})")
+    ax.axhline(Q_star[36, a], color=f"C{a}", ls="--", lw=1)
+axes[0].set(ylim=(-12, 0.5), title="the start's moves that stay on the grid")
+axes[1].set(ylim=(-112, -95), title="the start's move into the cliff")
+for ax in axes:
+    ax.set(xlabel="episodes trained", ylabel="value (dashed: exact Q*)")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper right")
+plt.show()
+
+# %% [markdown]
+# The values creep down, and from episode 440 on they sit on the exact ones (*down* and *left*
+# overlap). The greedy policy reads the table's arrows:
+
+# %%
+# Figure: The Q-table after 1,000 episodes on the grid: colour is each cell's best value, arrows are the greedy moves, which go up from the start, right along the cliff edge and down into the goal.
+plot_q_table(result.Qtable, env, title="after 1,000 episodes: best value and greedy action of each cell")
+plt.show()
+
+# %% [markdown]
+# The arrows walk the cliff's edge, the 13-step path. Chapter 6 checks it.
+#
+# Training is repeatable: the same [seed](glossary.ipynb#seed) gives the same table.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -214,25 +253,96 @@ again = train(env, config, progress=False)
 print("same seed, same table:", np.array_equal(result.Qtable, again.Qtable))
 
 # %% [markdown]
+# <details><summary>Going deeper: how is the package's <code>train</code> different from your loop?</summary>
+#
+# The same Q-learning steps, with bookkeeping around them.
+#
+# - **The step cap** is a `TimeLimit` wrapper, which ends a long episode as `truncated`.
+# - **The next action** is chosen inside the step loop, because SARSA (chapter 7) needs it
+#   before its update. It is chosen after the last step too, and never used. So from episode 2
+#   on, your loop and `train` draw different random numbers, and learn different tables.
+# - **Records:** every episode's reward, length and epsilon, every TD error, a progress bar,
+#   and Ctrl-C keeps what was learned.
+#
+# </details>
+#
+# ## The exact answer: the Bellman optimality equation
+#
+# > **Theory: the [Bellman optimality equation](glossary.ipynb#bellman-optimality)** (Sutton &
+# > Barto, 2018, §3.6, eq. 3.20; value iteration §4.4)
+# >
+# > The [best values](glossary.ipynb#optimal-values) $Q^*$ satisfy, for every $s$ and $a$,
+# >
+# > $$Q^*(s, a) = \sum_{s'} p(s' \mid s, a)\,\big[r(s, a, s') + \gamma \max_{a'} Q^*(s', a')\big].$$
+# >
+# > A move is worth what it pays now, plus the best that can follow. After a terminal step
+# > nothing follows.
+# >
+# > Q-learning's target is the bracket for **one** sampled $s'$. If you know the
+# > [model](glossary.ipynb#model) $p$, compute the whole sum instead. Repeat until nothing
+# > changes: that is [**value iteration**](glossary.ipynb#value-iteration), the course's oracle.
+#
+# CliffWalking, FrozenLake and Taxi publish $p$ as `env.unwrapped.P`. Not every world does:
+# Gymnasium's Blackjack has none.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+for env_id in ("CliffWalking-v1", "FrozenLake-v1", "Blackjack-v1"):
+    print(f"{env_id:16} has a model env.unwrapped.P: {hasattr(gym.make(env_id).unwrapped, 'P')}")
+
+# %% [markdown]
+# One sweep of value iteration applies the equation once to every cell. Start from $V = 0$:
+# after $k$ sweeps, the cells within $k$ steps of the goal are exact.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+model = transition_table(env)
+stand = cell_roles(model) == "stand"
+V, errors = np.zeros(model.n_states), {}
+for sweep in range(1, 15):
+    V = bellman_q(model, V, config.discount_factor).max(axis=1)  # one sweep of the equation
+    errors[sweep] = np.where(stand, np.abs(V - V_star), 0.0)
+print("cells still off by more than 1e-9 after sweeps 1, 2, 5, 10, 13, 14:",
+      [int((errors[k] > 1e-9).sum()) for k in (1, 2, 5, 10, 13, 14)], "of", int(stand.sum()))
+
+# %%
+# Figure: Four grids of how far the value-iteration estimate is from the exact values after 1, 2, 5 and 10 sweeps: the exact cells spread from the goal, one step per sweep.
+fig, axes = plt.subplots(2, 2, figsize=(13, 4.6), layout="constrained")
+for ax, k in zip(axes.flat, (1, 2, 5, 10)):
+    image = plot_state_values(ax, errors[k], env, title=f"after {k} sweep{'s' * (k > 1)}: |V - V*|",
+                              norm=plt.Normalize(0, errors[1].max()))
+fig.colorbar(image, ax=axes, label="error of the value, |V_k(s) - V*(s)|")
+plt.show()
+
+# %% [markdown]
+# The zeros spread back from the goal. The start, 13 steps away, is exact after 13 sweeps.
+#
+# On this deterministic cliff one sample is the whole sum. So a Q-learning target built from
+# $Q^*$ gives $Q^*$ back:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(f"Q*(36, up) = {Q_star[36, 0]:.4f}; one Q-learning target from Q*: "
+      f"-1 + 0.95 * max Q*(24) = {-1 + 0.95 * Q_star[24].max():.4f}")
+
+# %% [markdown]
+# $Q^*$ is a *fixed point* of the update: once there, the table stays.
+#
 # ## Recap
 #
-# $$Q(s, a) \leftarrow Q(s, a) + \alpha\,\big(r + \gamma \max_{a'} Q(s', a') - Q(s, a)\big)$$
-#
-# with the future term dropped when the step is `terminated` — and only then: a `truncated`
-# step still bootstraps. The target is a one-sample Bellman optimality equation; value
-# iteration solves that equation exactly when the model is known.
+# - One update moves one cell a fraction $\alpha$ of the way to its target.
+# - The future is dropped when the step is `terminated`, and only then.
+# - The target is one sample of the Bellman optimality equation; value iteration solves it.
 #
 # ## Try this
 #
-# 1. In the truncated cell, pass `terminated=True` instead. Look for the target becoming -1:
-#    the mistake the loop avoids.
-# 2. Train with `Config(n_training_episodes=300, learning_rate=0.1)` and compare its
-#    `Qtable[36]` with `Q_star[36]` (and with chapter 2's -9.24, the same 300 episodes at
-#    $\alpha = 0.7$). Look for *up* at about -6.6: a smaller step size moves each value less per
-#    update, so after the same episodes it is further from $Q^*$. Then try 1,000 episodes: look
-#    for both step sizes giving -9.73, the exact value, to two decimals.
-# 3. Run `Q_one, V_one = value_iteration(env, 1.0)` and print `V_one[36]`. Look for -13: without
-#    discount the value is the plain sum of the 13 rewards.
+# 1. In the truncated cell, pass `terminated=True`. Look for the target becoming −1: the
+#    mistake the loop avoids.
+# 2. Train 300 episodes and print `Qtable[36, 0]`: −9.24. Predict: will `learning_rate=0.1` be
+#    nearer to −9.73? Look for about −6.6: a smaller step moves less. After 1,000 episodes, look
+#    for −9.73 with both.
+# 3. Print `value_iteration(env, 1.0)[1][36]`. Look for −13: without a discount, the value is
+#    the plain sum of 13 rewards.
 #
 # ## Check yourself
 
@@ -245,63 +355,88 @@ quiz("05_training")
 # <!-- answer key of quiz 05_training: written from qlearn_helpers/grading/quizzes/05_training.toml by the build -->
 # <details><summary><b>Reading without running the notebook?</b> Open this for the questions; each answer is folded under its question.</summary>
 #
-# **1. Q(s, a) = -2, the step gives r = -1 and max Q(s', .) = -0.5, with gamma = 0.95 and alpha = 0.7. What is the TD error?**
+# **1. Q(s, a) = -2, r = -1, max Q(s', .) = -0.5, γ = 0.95, α = 0.7. The TD error?**
 #
-# - (a) -1 + 0.95 * (-0.5) - (-2) = 0.525.
-# - (b) -1.475.
-# - (c) 0.3675.
+# - (a) 0.5.
+# - (b) 0.525.
+# - (c) -1.475.
+# - (d) 0.3675.
 #
 # <details><summary>Answer</summary>
 #
-# **(a) -1 + 0.95 * (-0.5) - (-2) = 0.525.** Target -1.475 minus the old estimate -2.
+# **(b) 0.525.** The target is -1 + 0.95 × (-0.5) = -1.475; minus the old -2, that is 0.525.
 #
-# - Not (b): That is the target; the error is the target minus the old value.
-# - Not (c): That is alpha times the error: how far the value moves, 0.7 * 0.525.
+# - Not (a): That forgets γ on the next state's value.
+# - Not (c): That is the target. The error subtracts the old value, -2.
+# - Not (d): That is α × 0.525: how far the value moves.
 #
 # </details>
 #
-# **2. An episode is truncated by `max_steps`. What does the last update's target use?**
+# **2. An episode is cut by `max_steps`. Which target does its last update use?**
 #
-# - (a) r alone, as at the goal.
-# - (b) No update is made on that step.
-# - (c) r + gamma * max Q(s', .): truncated still bootstraps.
+# - (a) r + γ max Q(s', .).
+# - (b) r.
+# - (c) r + γ max Q(s, .).
+# - (d) No target: the step is skipped.
 #
 # <details><summary>Answer</summary>
 #
-# **(c) r + gamma * max Q(s', .): truncated still bootstraps.** The world would go on from s', so its value still counts; only `terminated` drops it.
+# **(a) r + γ max Q(s', .).** Time stopped the episode, not the world: s' still has a future.
 #
-# - Not (a): That would teach the agent that the state where time ran out ends the world.
-# - Not (b): The step happened and is learned from like any other.
+# - Not (b): That drops the future, as if the world ended where time ran out.
+# - Not (c): That values the state it left, not the one it reached.
+# - Not (d): The step happened and paid its reward: it is learned from.
 #
 # </details>
 #
-# **3. What does value iteration compute on the cliff?**
+# **3. Predict: a zero table, the first step goes up from 36, α = 0.7. The new Q(36, up)?**
 #
-# - (a) The reward of the greedy path.
-# - (b) The exact Q*, by applying the Bellman optimality equation with the known model until nothing moves.
-# - (c) A Q-table trained by many episodes.
+# - (a) -0.665.
+# - (b) 0.7.
+# - (c) -0.7.
+# - (d) -1.
 #
 # <details><summary>Answer</summary>
 #
-# **(b) The exact Q*, by applying the Bellman optimality equation with the known model until nothing moves.** It uses env.unwrapped.P, so it needs no sampling; Q-learning estimates the same Q* from steps.
+# **(c) -0.7.** The target is -1 + 0.95 × 0 = -1, and the value moves 0.7 of the way there.
 #
-# - Not (a): That is greedy_return; value iteration gives the values.
-# - Not (c): It never plays an episode: it sweeps the model.
+# - Not (a): That discounts the reward too. γ multiplies only the future.
+# - Not (b): Wrong way: the TD error is -1, so the value goes down.
+# - Not (d): That is the target. Only α = 1 jumps all the way.
 #
 # </details>
 #
-# **4. How does the package's `train` differ from the loop you write in the exercise?**
+# **4. Why is the future dropped after the step into the goal, and after no other step?**
 #
-# - (a) It chooses the next action inside its learner (so SARSA can reuse it) and records statistics, TD errors and epsilons.
-# - (b) It uses a different update rule.
-# - (c) It does not cap episodes.
+# - (a) The episode ends there: no reward can follow.
+# - (b) The goal's row of the table holds zeros anyway.
+# - (c) A step that leaves the agent where it was.
+# - (d) Time ran out.
 #
 # <details><summary>Answer</summary>
 #
-# **(a) It chooses the next action inside its learner (so SARSA can reuse it) and records statistics, TD errors and epsilons.** Both do the same Q-learning steps; train adds bookkeeping and the other algorithms.
+# **(a) The episode ends there: no reward can follow.** A terminal state has no future; every other state has one.
 #
-# - Not (b): It calls the same q_learning_update.
-# - Not (c): It caps them with a TimeLimit wrapper of max_steps.
+# - Not (b): True here, but the rule must not rely on it: the lesson's nonsense row was ignored.
+# - Not (c): A wall bump does that, and the agent still has a future.
+# - Not (d): That is truncation: the target still bootstraps.
+#
+# </details>
+#
+# **5. What does value iteration need that Q-learning does not?**
+#
+# - (a) The model: every p(s' | s, a) and reward.
+# - (b) Many episodes of experience, as training has.
+# - (c) An epsilon schedule.
+# - (d) A step size α.
+#
+# <details><summary>Answer</summary>
+#
+# **(a) The model: every p(s' | s, a) and reward.** It sums over every outcome. Q-learning needs only the steps it takes.
+#
+# - Not (b): It plays no episode: it sweeps the model.
+# - Not (c): Every state and action is in its sum: nothing needs exploring.
+# - Not (d): It replaces each value by the whole sum: no noise to average.
 #
 # </details>
 #
@@ -312,8 +447,8 @@ quiz("05_training")
 #
 # Open [exercise 5 — the update rule and the training loop](../exercises/05_training.ipynb)
 # ([in Colab](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/exercises/05_training.ipynb))
-# and write `q_learning_update` and the training loop; the checkers watch what your loop does
-# and say what to fix. Worked versions are in `solutions/`, for afterwards.
+# and write `q_learning_update` and the training loop of the box. The checkers watch what your
+# loop does and say what to fix. Worked versions are in `solutions/`, for afterwards.
 #
 # **Next:** [Chapter 6 — Evaluation, plots and Weights & Biases](06_evaluation.ipynb): how good
 # is the learned policy?

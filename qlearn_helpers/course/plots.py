@@ -15,6 +15,8 @@ from ..transitions import grid_shape, transition_table
 if TYPE_CHECKING:
     import gymnasium as gym
 
+    from ..config import Config
+
     from ..training import TrainingResult
     from ..transitions import Transitions
 
@@ -197,4 +199,487 @@ def plot_sweep(ax: Axes, table: np.ndarray, alphas: Sequence[float], epsilons: S
         ax.text(j, i, f"{value:.0f}", ha="center", va="center",
                 color="black" if value > middle else "white")
     ax.figure.colorbar(image, ax=ax, label=label)
+    return ax
+
+
+
+# --- chapters 5-9: one update on the grid, a table filling in, what was learned against what was
+# earned, the three targets, the worlds side by side
+
+OKABE_ITO = ("#0072B2", "#E69F00", "#009E73", "#CC79A7", "#56B4E9", "#D55E00", "#F0E442", "#000000")
+"""Okabe and Ito's colour-blind-safe palette: blue, orange, green, purple, sky blue, vermillion, yellow, black."""
+
+
+def snapshot_tables(env: gym.Env, config: Config, at: Sequence[int],
+                    algorithm: str = "q_learning") -> tuple[TrainingResult, dict[int, np.ndarray]]:
+    """train(env, config), and {n: a copy of the table after n finished episodes} for each n in `at`.
+
+    The copies are taken as an episode begins (a wrapper around env sees each reset), so the
+    run is exactly train()'s own.
+    """
+    import gymnasium
+
+    from ..algorithms import check_algorithm
+    from ..tabular import initialize_q_table
+    from ..training import train
+
+    class Snapshots(gymnasium.Wrapper):
+        def reset(self, **kwargs):
+            if finished[0] in at:
+                tables[finished[0]] = Qtable.copy()
+            finished[0] += 1
+            return self.env.reset(**kwargs)
+
+    if check_algorithm(algorithm).n_tables != 1:
+        raise QLearnError(f"algorithm: snapshot_tables follows one table, and {algorithm} learns two")
+    at = {check_range("at[]", n, 0, config.n_training_episodes, integer=True) for n in at}
+    Qtable = initialize_q_table(env.observation_space, env.action_space, config.initial_value)
+    finished, tables = [0], {}
+    result = train(Snapshots(env), config, Qtable, algorithm=algorithm, progress=False)
+    if len(result.episode_returns) in at:
+        tables[len(result.episode_returns)] = Qtable.copy()
+    return result, dict(sorted(tables.items()))
+
+
+def _cell_corners(row, col):
+    """The triangles of one grid cell, keyed by screen direction: each points from the centre to a side."""
+    top_left, top_right = (col - 0.5, row - 0.5), (col + 0.5, row - 0.5)
+    bottom_right, bottom_left = (col + 0.5, row + 0.5), (col - 0.5, row + 0.5)
+    centre = (col, row)
+    return {UP: (top_left, top_right, centre), RIGHT: (top_right, bottom_right, centre),
+            DOWN: (bottom_right, bottom_left, centre), LEFT: (bottom_left, top_left, centre)}
+
+
+def _grid_background(ax, env, columns=None, rows=None):
+    """Draw a grid world's cells: white where the agent stands, hatched grey elsewhere, G at the goal."""
+    from matplotlib.patches import Rectangle
+
+    shape = grid_shape(env)
+    if shape is None:
+        raise QLearnError(f"env: {env.spec.id} states are not grid cells, so there is no grid to draw")
+    roles = cell_roles(transition_table(env))
+    cols = range(shape[1]) if columns is None else columns
+    rows = range(shape[0]) if rows is None else rows
+    for s in range(roles.size):
+        row, col = divmod(s, shape[1])
+        if col not in cols or row not in rows:
+            continue
+        stands = roles[s] == "stand"
+        ax.add_patch(Rectangle((col - 0.5, row - 0.5), 1, 1, facecolor="white" if stands else "0.75",
+                               hatch=None if stands else "//", edgecolor="0.6", lw=0.8))
+        if roles[s] in ("goal", "end"):
+            ax.text(col, row, "G" if roles[s] == "goal" else "H", ha="center", va="center", weight="bold")
+    ax.set(xlim=(cols[0] - 0.5, cols[-1] + 0.5), ylim=(rows[-1] + 0.5, rows[0] - 0.5), aspect="equal",
+           xticks=list(cols), yticks=list(rows), xlabel="column", ylabel="row")
+    return shape, roles
+
+
+def plot_q_triangles(ax: Axes, Qtable: np.ndarray, env: gym.Env, states: Sequence[int] | None = None,
+                     norm=None, cmap: str = "viridis", outline: Sequence[int] = (), write: bool = False,
+                     columns: Sequence[int] | None = None, rows: Sequence[int] | None = None):
+    """Every Q(s, a) of a grid world as a triangle of its cell, pointing the way the action moves.
+
+    states: the cells to fill (default: every cell the agent stands on); outline: cells to
+    frame in orange; write: print each value in its triangle; columns, rows: the part of the
+    grid to show. Returns the PolyCollection, for a colour bar.
+    """
+    from matplotlib.collections import PolyCollection
+    from matplotlib.patches import Rectangle
+
+    shape, roles = _grid_background(ax, env, columns, rows)
+    Qtable = np.asarray(Qtable, dtype=float)
+    arrows_of = ARROWS[type(env.unwrapped).__name__]
+    filled = np.flatnonzero(roles == "stand") if states is None else np.asarray(states, dtype=int)
+    triangles, values = [], []
+    for s in filled:
+        row, col = divmod(int(s), shape[1])
+        if (columns is not None and col not in columns) or (rows is not None and row not in rows):
+            continue
+        corners = _cell_corners(row, col)
+        for a, direction in enumerate(arrows_of):
+            triangles.append(corners[direction])
+            values.append(Qtable[s, a])
+            if write:
+                dx, dy = direction
+                ax.text(col + 0.3 * dx, row - 0.3 * dy, f"{Qtable[s, a]:.3g}", ha="center", va="center",
+                        fontsize=10, bbox={"boxstyle": "round,pad=0.1", "fc": "white", "ec": "none",
+                                          "alpha": 0.8})
+    polys = PolyCollection(triangles, array=np.array(values), cmap=cmap, norm=norm, edgecolor="0.3",
+                           linewidth=0.3)
+    ax.add_collection(polys)
+    for s in outline:
+        row, col = divmod(int(s), shape[1])
+        ax.add_patch(Rectangle((col - 0.5, row - 0.5), 1, 1, fill=False, edgecolor=OKABE_ITO[1], lw=2.2))
+    return polys
+
+
+ACTION_NAMES = {"CliffWalkingEnv": ("up", "right", "down", "left"),
+                "FrozenLakeEnv": ("left", "down", "right", "up")}
+"""The actions' names, per grid world."""
+
+
+def _action_name(env, action):
+    names = ACTION_NAMES.get(type(env.unwrapped).__name__)
+    return names[action] if names else f"action {action}"
+
+
+def _curved_arrow(ax, start, end, text, color, rad=0.6, dashed=False):
+    """An arrow from one cell's centre to another's, bowed to one side so that it hides no number."""
+    ax.annotate("", xy=end, xytext=start,
+                arrowprops={"arrowstyle": "-|>", "color": color, "lw": 2, "ls": "--" if dashed else "-",
+                            "connectionstyle": f"arc3,rad={rad}", "shrinkA": 8, "shrinkB": 8})
+    if text:
+        ax.text(max(start[0], end[0]) + 0.45, (start[1] + end[1]) / 2, text, color=color, ha="left",
+                va="center", fontsize=9, bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": color})
+
+
+def plot_td_update(Qtable: np.ndarray, env: gym.Env, state: int, action: int, reward: float, new_state: int,
+                   learning_rate: float, discount_factor: float, columns: Sequence[int] = range(3),
+                   rows: Sequence[int] = range(1, 4)) -> Figure:
+    """One Q-learning update drawn on the grid (the cell, the next state's row) and on a number line.
+
+    The numbers come from q_learning_update itself, run on a copy of Qtable.
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import Normalize
+    from matplotlib.patches import Polygon
+
+    from ..tabular import q_learning_update
+
+    Qtable = np.asarray(Qtable, dtype=float)
+    after = Qtable.copy()
+    delta = q_learning_update(after, state, action, reward, new_state, False, learning_rate, discount_factor)
+    old, new, target = Qtable[state, action], after[state, action], Qtable[state, action] + delta
+    best_action = int(np.argmax(Qtable[new_state]))
+    best = float(Qtable[new_state, best_action])
+    fig, (grid, line) = plt.subplots(2, 1, figsize=(8, 7), height_ratios=[2.2, 1], layout="constrained")
+    shape = grid_shape(env)
+    values = np.concatenate([Qtable[new_state], Qtable[state]])
+    norm = Normalize(min(values.min(), new) - 0.5, values.max() + 0.5)
+    polys = plot_q_triangles(grid, Qtable, env, states=[state, new_state], norm=norm, write=True,
+                             columns=columns, rows=rows)
+    fig.colorbar(polys, ax=grid, shrink=0.8, label="Q(s, a): one triangle per action")
+    arrows_of = ARROWS[type(env.unwrapped).__name__]
+    (r0, c0), (r1, c1) = divmod(state, shape[1]), divmod(new_state, shape[1])
+    corners = _cell_corners(r1, c1)[arrows_of[best_action]]
+    grid.add_patch(Polygon(corners, fill=False, edgecolor=OKABE_ITO[1], lw=3))
+    corners = _cell_corners(r0, c0)[arrows_of[action]]
+    grid.add_patch(Polygon(corners, fill=False, edgecolor=OKABE_ITO[0], lw=3))
+    _curved_arrow(grid, (c0 + 0.5, r0), (c1 + 0.5, r1), f"s = {state}, a = {_action_name(env, action)}\n"
+                  f"reward r = {reward:g}, lands on s' = {new_state}", OKABE_ITO[0])
+    grid.text(c1 + 0.62, r1 - 0.6, f"max Q(s', .) = {best:g}\n(framed in orange)", color=OKABE_ITO[1],
+              fontsize=9, ha="left", va="center")
+    grid.text(c0 - 0.45, r0 + 0.45, "s", fontsize=11, weight="bold", va="bottom")
+    grid.text(c1 - 0.45, r1 + 0.45, "s'", fontsize=11, weight="bold", va="bottom")
+    grid.set_title(f"one step of experience, and the two rows of the Q-table it touches", fontsize=10)
+    marks = [(old, "old Q(s, a)", OKABE_ITO[0], "o"), (target, "target", OKABE_ITO[1], "*"),
+             (new, "new Q(s, a)", OKABE_ITO[2], "D")]
+    for x, label, color, marker in marks:
+        line.plot([x], [0], marker=marker, color=color, ms=13, ls="none")
+        line.text(x, -0.3, f"{label}\n{x:.5g}", ha="center", va="top", color=color, fontsize=9)
+    line.axhline(0, color="0.6", lw=1, zorder=0)
+    line.annotate("", xy=(target, 0.55), xytext=(old, 0.55),
+                  arrowprops={"arrowstyle": "<->", "color": OKABE_ITO[1], "lw": 1.5})
+    line.text((old + target) / 2, 0.72, f"TD error = target - old = {delta:.4g}", ha="center",
+              color=OKABE_ITO[1], fontsize=9)
+    line.annotate("", xy=(new, 0.2), xytext=(old, 0.2),
+                  arrowprops={"arrowstyle": "-|>", "color": OKABE_ITO[2], "lw": 1.5})
+    line.text((old + new) / 2, 0.32, f"alpha x TD error = {learning_rate:g} x {delta:.4g} = "
+              f"{learning_rate * delta:.4g}", ha="center", color=OKABE_ITO[2], fontsize=9)
+    pad = 0.2 * abs(target - old) + 0.1
+    line.set(xlim=(min(old, target) - pad, max(old, target) + pad), ylim=(-1.1, 1.0), yticks=[],
+             xlabel="value of taking a in s",
+             title=f"target = r + gamma x max Q(s', .) = {reward:g} + {discount_factor:g} x ({best:g}) "
+                   f"= {target:.5g}")
+    return fig
+
+
+def plot_table_filling(snapshots: Mapping[int, np.ndarray], env: gym.Env, episodes: Sequence[int],
+                       ncols: int = 3) -> Figure:
+    """Small multiples of a Q-table after each of `episodes` (every Q(s, a) a triangle, one colour scale).
+
+    snapshots holds the table after n finished episodes (snapshot_tables makes them); the
+    cells whose row changed during episode n (between snapshots n - 1 and n) are framed.
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import SymLogNorm
+
+    missing = [n for n in episodes if n not in snapshots or n - 1 not in snapshots]
+    if missing:
+        raise QLearnError(f"snapshots must hold the tables after n - 1 and n episodes for each n in episodes; "
+                          f"missing for {missing}")
+    low = min(float(np.min(snapshots[n])) for n in episodes)
+    norm = SymLogNorm(linthresh=1.0, vmin=min(low, -1.0), vmax=0.0)
+    nrows = -(-len(episodes) // ncols)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(5.2 * ncols, 2.3 * nrows), layout="constrained",
+                             squeeze=False)
+    for ax, n in zip(axes.flat, episodes):
+        changed = np.flatnonzero((snapshots[n] != snapshots[n - 1]).any(axis=1))
+        polys = plot_q_triangles(ax, snapshots[n], env, norm=norm, outline=changed)
+        ax.set_title(f"after episode {n}: {len(changed)} cells changed (framed)", fontsize=10)
+    for ax in axes.flat[len(episodes):]:
+        ax.set_visible(False)
+    fig.colorbar(polys, ax=axes, shrink=0.9, label="Q(s, a), one triangle per action (log scale below -1)")
+    return fig
+
+
+def plot_schedule_and_returns(result: TrainingResult, window: int = 50) -> Figure:
+    """Epsilon per episode beside each episode's reward and length: what exploring does to training."""
+    import matplotlib.pyplot as plt
+
+    episodes = np.arange(len(result.episode_returns))
+    fig, axes = plt.subplots(1, 3, figsize=(15, 3.6), layout="constrained", sharex=True)
+    axes[0].plot(episodes, result.epsilons, color=OKABE_ITO[0])
+    axes[0].set(title="epsilon: the chance of a random action", ylabel="epsilon", ylim=(0, 1.05))
+    for ax, values, title, ylabel in [
+            (axes[1], result.episode_returns, "reward of each training episode", "sum of rewards"),
+            (axes[2], result.episode_lengths, "length of each training episode", "steps")]:
+        ax.plot(episodes, values, ".", ms=2, color="0.6", label="each episode")
+        smooth = moving_average(values, window)
+        used = min(window, max(len(values), 1))
+        ax.plot(np.arange(len(smooth)) + used - 1, smooth, color=OKABE_ITO[5],
+                label=f"moving average of {used}")
+        ax.set(title=title, ylabel=ylabel)
+        ax.legend(loc="lower right" if ax is axes[1] else "lower left", fontsize=8)
+    for ax in axes:
+        ax.set_xlabel("episode")
+        ax.grid(alpha=0.3)
+    return fig
+
+
+def plot_learned_and_earned(ax: Axes, result: TrainingResult, checkpoints: Sequence[int],
+                            greedy: Sequence[float], window: int = 100, best: float | None = None) -> Axes:
+    """The greedy policy's score at checkpoints (what was learned) over the training reward (what was earned)."""
+    smooth = moving_average(result.episode_returns, window)
+    used = min(window, max(len(result.episode_returns), 1))
+    ax.plot(np.arange(len(smooth)) + used, smooth, color=OKABE_ITO[0],
+            label=f"training reward, moving average of {used} episodes (random moves included)")
+    ax.plot(checkpoints, greedy, "o-", ms=4, drawstyle="steps-post", color=OKABE_ITO[1],
+            label="greedy evaluation of the table at that point (no random moves)")
+    if best is not None:
+        ax.axhline(best, color="black", ls=":", lw=1.5, label=f"best possible, {best:g}")
+    ax.set(xlabel="episodes trained", ylabel="reward per episode",
+           title="what was learned (greedy evaluation) against what was earned (training)")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="lower right", fontsize=8)
+    return ax
+
+
+def plot_td_error_histograms(ax: Axes, errors: Mapping[str, np.ndarray], bins: int = 60) -> Axes:
+    """Histograms of signed TD errors, one outline per label, counted on a log scale."""
+    low = min(float(np.min(e)) for e in errors.values())
+    high = max(float(np.max(e)) for e in errors.values())
+    edges = np.linspace(low, high, bins + 1)
+    for (label, values), color in zip(errors.items(), OKABE_ITO):
+        values = np.asarray(values, dtype=float)
+        ax.hist(values, bins=edges, histtype="step", lw=2, color=color,
+                label=f"{label}: mean {values.mean():.3f}, mean size {np.abs(values).mean():.3f}")
+    ax.axvline(0, color="0.4", lw=1)
+    ax.set(yscale="log", xlabel="TD error of one update (target - old value)", ylabel="updates (log scale)",
+           title="signed TD errors: errors of both signs cancel in a signed average")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def three_targets(Qtable: np.ndarray, state: int, action: int, reward: float, new_state: int, new_action: int,
+                  epsilon: float, discount_factor: float) -> dict[str, float]:
+    """{algorithm: its target} for one transition, each from the package's own update rule on a copy."""
+    from ..tabular import expected_sarsa_update, q_learning_update, sarsa_update
+
+    step = {"state": state, "action": action, "reward": reward, "new_state": new_state, "terminated": False,
+            "learning_rate": 1.0, "discount_factor": discount_factor}
+    old = float(Qtable[state][action])
+    return {"q_learning": old + q_learning_update(np.array(Qtable, dtype=float), **step),
+            "sarsa": old + sarsa_update(np.array(Qtable, dtype=float), new_action=new_action, **step),
+            "expected_sarsa": old + expected_sarsa_update(np.array(Qtable, dtype=float), epsilon=epsilon,
+                                                          **step)}
+
+
+def plot_three_targets(Qtable: np.ndarray, env: gym.Env, state: int, action: int, reward: float, new_state: int,
+                       new_action: int, epsilon: float, discount_factor: float,
+                       columns: Sequence[int] = range(5), rows: Sequence[int] = range(1, 4)) -> Figure:
+    """One transition on the grid, and the target each of Q-learning, SARSA and Expected SARSA builds from it."""
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import Normalize
+
+    targets = three_targets(Qtable, state, action, reward, new_state, new_action, epsilon, discount_factor)
+    row = np.asarray(Qtable[new_state], dtype=float)
+    fig, (grid, line) = plt.subplots(2, 1, figsize=(9, 7.2), height_ratios=[2, 1.3], layout="constrained")
+    shape = grid_shape(env)
+    polys = plot_q_triangles(grid, Qtable, env, states=[new_state], write=True, columns=columns, rows=rows,
+                             norm=Normalize(row.min(), row.max()))
+    fig.colorbar(polys, ax=grid, shrink=0.8, label="Q(s', a'): one triangle per action")
+    (r0, c0), (r1, c1) = divmod(state, shape[1]), divmod(new_state, shape[1])
+    grid.annotate("", xy=(c1 - 0.45, r1), xytext=(c0, r0),
+                  arrowprops={"arrowstyle": "-|>", "color": OKABE_ITO[0], "lw": 2.5})
+    grid.text(c0, r0 - 0.3, f"s = {state}", ha="center", fontsize=10, weight="bold", color=OKABE_ITO[0])
+    grid.text(c1, r1 - 0.62, f"s' = {new_state}", ha="center", fontsize=10, weight="bold")
+    grid.text(c0 + 0.1, r0 + 0.25, f"a = {_action_name(env, action)}\nr = {reward:g}", ha="center", va="top",
+              fontsize=9, color=OKABE_ITO[0])
+    dx, dy = ARROWS[type(env.unwrapped).__name__][new_action]
+    grid.annotate("", xy=(c1 + 0.9 * dx, r1 - 0.9 * dy), xytext=(c1 + 0.45 * dx, r1 - 0.45 * dy),
+                  arrowprops={"arrowstyle": "-|>", "color": OKABE_ITO[3], "lw": 2.5, "ls": "--"})
+    grid.text(c1 + 0.9 * dx + 0.3, r1 - 0.9 * dy, f"a' = {_action_name(env, new_action)}: the next action,\n"
+              "drawn at random this time", color=OKABE_ITO[3], fontsize=9, va="center",
+              bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": OKABE_ITO[3]})
+    grid.set_title(f"one transition, s = {state} to s' = {new_state}, and the row Q(s', .) that every target reads",
+                   fontsize=10)
+    n = len(row)
+    formulas = {
+        "q_learning": ("Q-learning\nr + gamma max Q(s', .)", row.max()),
+        "sarsa": ("SARSA\nr + gamma Q(s', a')", row[new_action]),
+        "expected_sarsa": (f"Expected SARSA\nr + gamma [eps/{n} sum Q(s', .)\n+ (1 - eps) max Q(s', .)]",
+                           targets["expected_sarsa"] - reward),
+    }
+    names = list(targets)[::-1]
+    for i, name in enumerate(names):
+        value = targets[name]
+        color = OKABE_ITO[list(targets).index(name)]
+        line.barh(i, value, color=color, alpha=0.85)
+        future = formulas[name][1] if name != "expected_sarsa" else (targets[name] - reward) / discount_factor
+        line.text(0, i, f"{reward:g} + {discount_factor:g} x ({future:.4g}) = {value:.4g}  ", ha="right",
+                  va="center", fontsize=9, bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": color})
+    line.set(yticks=range(len(names)), yticklabels=[formulas[n][0] for n in names],
+             xlabel="target: what this one transition says Q(s, a) is worth",
+             title=f"three targets from the same transition (epsilon = {epsilon:g}, gamma = {discount_factor:g})")
+    line.grid(alpha=0.3, axis="x")
+    return fig
+
+
+def plot_state_values(ax: Axes, V: np.ndarray, env: gym.Env, path: Sequence[int] | None = None, title: str = "",
+                      norm=None, cmap: str = "cividis"):
+    """A grid world's state values as a heat map with each value written in its cell, and a path over it.
+
+    Returns the image, for a colour bar.
+    """
+    import matplotlib.pyplot as plt
+
+    shape = grid_shape(env)
+    if shape is None:
+        raise QLearnError(f"env: {env.spec.id} states are not grid cells, so there is no grid to draw")
+    roles = cell_roles(transition_table(env))
+    values = np.ma.masked_array(np.asarray(V, dtype=float), mask=roles != "stand")
+    image = ax.imshow(values.reshape(shape), cmap=plt.get_cmap(cmap).with_extremes(bad="lightgrey"), norm=norm)
+    middle = (image.norm.vmin + image.norm.vmax) / 2
+    for s in np.flatnonzero(roles == "stand"):
+        row, col = divmod(int(s), shape[1])
+        ax.text(col, row, f"{V[s]:.1f}", ha="center", va="center", fontsize=7.5,
+                color="black" if V[s] > middle else "white")
+    for s in np.flatnonzero(roles == "goal"):
+        row, col = divmod(int(s), shape[1])
+        ax.text(col, row, "G", ha="center", va="center", weight="bold")
+    if path is not None:
+        rows, cols = np.divmod(np.asarray(path), shape[1])
+        ax.plot(cols, rows, color=OKABE_ITO[1], lw=2.5, alpha=0.9, label="the path it means to walk")
+        ax.legend(loc="upper left", bbox_to_anchor=(0, -0.18), fontsize=8, frameon=False)
+    ax.set(title=title, xticks=range(shape[1]), yticks=range(shape[0]), xlabel="column", ylabel="row")
+    return image
+
+
+def plot_worlds(worlds: Mapping[str, gym.Env], seed: int = 0) -> Figure:
+    """Each world as Gymnasium draws it after reset(seed), side by side: {title: env made with render_mode='rgb_array'}."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(worlds), figsize=(4.6 * len(worlds), 3.4), layout="constrained",
+                             squeeze=False)
+    for ax, (title, env) in zip(axes[0], worlds.items()):
+        if getattr(env, "render_mode", None) != "rgb_array":
+            raise QLearnError(f"worlds: {title!r} must be made with render_mode='rgb_array'")
+        env.reset(seed=seed)
+        ax.imshow(env.render())
+        ax.set(title=title, xticks=[], yticks=[])
+    return fig
+
+
+def plot_slips(env: gym.Env, state: int, columns: Sequence[int] | None = None,
+               rows: Sequence[int] | None = None) -> Figure:
+    """Where each action can take the agent from one cell of a slippery grid: one panel per action.
+
+    Each arrow is an outcome with its probability and reward, read from the world's model; a
+    move that falls is dashed, in vermillion.
+    """
+    import matplotlib.pyplot as plt
+
+    model = transition_table(env)
+    shape = grid_shape(env)
+    arrows_of = ARROWS[type(env.unwrapped).__name__]
+    n = model.n_actions
+    fig, axes = plt.subplots(1, n, figsize=(3.3 * n, 3.2), layout="constrained")
+    row, col = divmod(state, shape[1])
+    for a, ax in enumerate(axes):
+        _grid_background(ax, env, columns, rows)
+        ax.text(col, row, "s", ha="center", va="center", weight="bold", fontsize=12)
+        falls = 0.0
+        for p, reward, direction in _outcomes(model, state, a, arrows_of, shape):
+            dx, dy = direction
+            fall = reward <= -100
+            falls += p * fall
+            color = OKABE_ITO[5] if fall else OKABE_ITO[0]
+            ax.annotate("", xy=(col + 0.85 * dx, row - 0.85 * dy), xytext=(col + 0.2 * dx, row - 0.2 * dy),
+                        arrowprops={"arrowstyle": "-|>", "color": color, "lw": 2.2 + 2 * (direction == arrows_of[a]),
+                                    "ls": "--" if fall else "-"})
+            ax.text(col + 0.62 * dx + 0.28 * dy, row - 0.62 * dy + 0.28 * dx, f"{p:.2g}\n{reward:g}",
+                    ha="center", va="center", fontsize=8, color=color)
+        ax.set_title(f"{_action_name(env, a)}: falls with probability {falls:.2g}", fontsize=10)
+    fig.suptitle(f"from cell {state}: each move goes its own way (thick) or slips to either side", fontsize=11)
+    return fig
+
+
+def _outcomes(model, state, action, arrows_of, shape):
+    """(probability, reward, screen direction) of each outcome of a move that goes its way or to either side.
+
+    An outcome belongs to a direction when it lands on the cell that way (on the cell itself
+    against a wall); a cell nobody stands on (the cliff) sends the agent elsewhere, so the
+    outcomes left over after that belong to those directions.
+    """
+    roles = cell_roles(model)
+    n = len(arrows_of)
+    row, col = divmod(state, shape[1])
+    left = [i for i in np.flatnonzero(model.prob[state, action] > 0)]
+    found, pending = [], []
+    for d in ((action - 1) % n, action, (action + 1) % n):
+        dx, dy = arrows_of[d]
+        r, c = row - dy, col + dx
+        target = r * shape[1] + c if 0 <= r < shape[0] and 0 <= c < shape[1] else state
+        match = [i for i in left if model.next_state[state, action, i] == target]
+        if match and roles[target] != "never":
+            left.remove(match[0])
+            found.append((match[0], arrows_of[d]))
+        else:
+            pending.append(arrows_of[d])
+    if len(left) != len(pending):
+        raise QLearnError(f"state {state}, action {action}: the moves do not go their way or to either side "
+                          "(plot_slips draws a slippery grid world)")
+    found += list(zip(left, pending))
+    return [(float(model.prob[state, action, i]), float(model.reward[state, action, i]), d) for i, d in found]
+
+
+def plot_run_means(ax: Axes, run_means: Sequence[float], ci95: tuple[float, float],
+                   references: Mapping[str, float | None], title: str) -> Axes:
+    """Each run's mean greedy return as a dot, the 95 % interval of the mean as a bar, and reference lines."""
+    run_means = np.asarray(run_means, dtype=float)
+    spread = np.linspace(-0.25, 0.25, len(run_means)) if len(run_means) > 1 else np.zeros(1)
+    ax.plot(spread, run_means, "o", color=OKABE_ITO[0], alpha=0.8, label=f"each run's mean ({len(run_means)} runs)")
+    low, high = ci95
+    ax.errorbar([0.5], [(low + high) / 2], yerr=[[(high - low) / 2]], fmt="s", color=OKABE_ITO[1], capsize=8,
+                lw=2, label="mean of all, with its 95 % interval")
+    for (label, value), style, color in zip(references.items(), (":", "--", "-."), OKABE_ITO[2:]):
+        if value is not None:
+            ax.axhline(value, ls=style, color=color, lw=1.6, label=f"{label}: {value:.3g}")
+    ax.set(xlim=(-0.6, 0.9), xticks=[], ylabel="greedy return per episode", title=title)
+    ax.grid(alpha=0.3, axis="y")
+    ax.legend(fontsize=7.5, loc="best")
+    return ax
+
+
+def plot_start_sweep(ax: Axes, starts: Sequence[float], scores: Sequence[float], line: float | None = None,
+                     line_label: str = "") -> Axes:
+    """A greedy learner's evaluation against the value its table starts at, with a dividing line."""
+    ax.plot(starts, scores, "o-", color=OKABE_ITO[0], label="greedy evaluation after training")
+    if line is not None:
+        ax.axvline(line, color=OKABE_ITO[5], ls="--", lw=1.6, label=line_label or f"{line:g}")
+    ax.set(xlabel="initial Q, the value every cell of the table starts at", ylabel="greedy return per episode",
+           title="a greedy learner (epsilon 0): where the table starts decides whether it explores")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
     return ax

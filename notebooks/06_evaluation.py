@@ -19,8 +19,9 @@ if "google.colab" in sys.modules:
 #
 # **In this chapter you will**
 # - Evaluate the greedy policy with `evaluate_agent` and reach the best possible mean, -13.
+# - See that what a table has learned and what it earned in training are different numbers.
 # - Read the three moving-average plots of training, the TD error by its size.
-# - See the policy as arrows on the grid and as an animated GIF.
+# - See the policy as arrows on the grid, as a path and as an animated GIF.
 # - Log all of it to Weights & Biases — offline, with no account needed.
 
 # %%
@@ -30,21 +31,36 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Image, display
 
-from qlearn_helpers import Config, evaluate_agent, make_env, record_frames, save_gif, train
-from qlearn_helpers.course.plots import moving_average, plot_q_table, plot_training
+from qlearn_helpers import Config, evaluate_agent, make_env, save_gif, train, transition_table
+from qlearn_helpers.course.experiments import greedy_path
+from qlearn_helpers.course.plots import (
+    moving_average,
+    plot_learned_and_earned,
+    plot_paths,
+    plot_q_table,
+    plot_td_error_histograms,
+    plot_training,
+    snapshot_tables,
+)
+from qlearn_helpers.recording import greedy_frames
+
+# %% [markdown]
+# We train as in chapter 5 for 2,000 episodes, with a copy of the table every 25 (ten seconds).
 
 # %%
 env = make_env("CliffWalking-v1")
 config = Config(n_training_episodes=2_000)
-result = train(env, config, progress=False)
+checkpoints = list(range(0, config.n_training_episodes + 1, 25))
+result, tables = snapshot_tables(env, config, checkpoints)
 
 # %% [markdown]
 # ## Evaluation: the greedy policy
 #
-# During training the agent explores, so training rewards understate what it has learned. To
-# judge the table we switch exploration off and run a [*greedy evaluation*](glossary.ipynb#evaluation): `evaluate_agent` plays `n_eval_episodes` episodes
-# taking the greedy action every step (at most `max_steps`) and returns the mean and standard
-# deviation of their total rewards. The world is deterministic, so every episode is the same.
+# Training rewards include the random moves. To judge the table, switch exploring off: a
+# [*greedy evaluation*](glossary.ipynb#evaluation). `evaluate_agent` plays `n_eval_episodes`
+# episodes of at most `max_steps`, always taking the [greedy](glossary.ipynb#greedy) action.
+# It returns the mean and standard deviation of their total rewards. The article plays 100.
+# On this deterministic world they are all the same episode, so the spread is 0.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -53,15 +69,39 @@ mean_reward, std_reward = evaluate_agent(env, config.max_steps, config.n_eval_ep
 print(f"mean_reward={mean_reward:.2f} ± {std_reward:.2f}")
 
 # %% [markdown]
-# -13 is the best any policy can do: 13 steps at -1 each.
+# −13 is the best any policy can do: 13 steps at −1 each.
+#
+# ## What was learned, and what was earned
+#
+# How soon did the table know the way? Play the greedy policy of every saved table once:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+greedy = [evaluate_agent(env, config.max_steps, 1, tables[n], None)[0] for n in checkpoints]
+print("greedy evaluation after", ", ".join(f"{n}: {g:.0f}" for n, g in zip(checkpoints[5:13], greedy[5:13])))
+last_miss = max(n for n, g in zip(checkpoints, greedy) if g != -13)
+print(f"-13 from episode {last_miss + 25} on; mean training reward of episodes 1,500-2,000: "
+      f"{result.episode_returns[1500:].mean():.0f}")
+
+# %%
+# Figure: Greedy evaluation every 25 episodes against the smoothed training reward over 2,000 episodes: the greedy score reaches -13 by episode 175, drops to -99 at 250 and stays at -13 from 275, while training reward climbs slowly from about -1,000 to about -200.
+fig, ax = plt.subplots(figsize=(10, 4), layout="constrained")
+plot_learned_and_earned(ax, result, checkpoints, greedy, window=100, best=-13)
+plt.show()
+
+# %% [markdown]
+# - **Orange, what was learned.** The greedy path first reaches the goal at 175 episodes. At
+#   250 it loops again (−99), and from 275 on it is −13. Learning is not a smooth climb.
+# - **Blue, what was earned.** The training reward pays for the random moves. It climbs as
+#   slowly as epsilon falls.
 #
 # ## Training curves
 #
-# Three [*moving averages*](glossary.ipynb#moving-average) over 500 episodes (or steps), as in
-# the article. Each point is the mean of the 500 values before it, so the curves start at
-# episode (or step) 500:
+# The article plots three [*moving averages*](glossary.ipynb#moving-average): each point is the
+# mean of the 500 values before it.
 
 # %%
+# Figure: The article's three moving averages over 500 episodes: episode reward climbing from about -940 to -215, episode length falling from about 96 to 38 steps, and the size of the TD error falling to almost zero.
 plot_training(result, window=500)
 plt.show()
 
@@ -74,24 +114,24 @@ size = moving_average(np.abs(result.training_error), 500)
 settled = int(np.flatnonzero(size > 0.001)[-1]) + 500  # the last window still above 0.001 ends here
 episode = int(np.searchsorted(np.cumsum(result.episode_lengths), settled))
 print(f"|TD error| curve below 0.001 after step {settled:,} (episode {episode}) of {len(result.training_error):,}")
+print(f"epsilon in the last episode: {result.epsilons[-1]:.2f}")
 
 # %% [markdown]
-# - **episode reward** climbs from about -940 to about -215. The greedy policy is not what
-#   improves here: it already walks the best path after a few hundred episodes (Try this 1).
-#   Epsilon falls, so the agent explores less and falls off the cliff less often.
-# - **episode length** drops from about 96 steps to about 38: still far above the 13 of the
-#   best path, because epsilon is still 0.4 at the end.
-# - **training |TD error|** falls to almost zero by about step 38,000 (episode 390). On this
-#   deterministic world the values stop changing once they have settled, and from then on no
-#   step surprises the agent, exploring steps included.
+# - **Episode reward** climbs from about −940 to about −215.
+# - **Episode length** drops from about 96 steps to 38, far above 13: epsilon is still 0.4.
+# - **Training |TD error|** is almost zero from step 38,000 (episode 390) on. The values have
+#   settled, and no step surprises the agent any more.
 #
-# The third panel averages the *size* of the TD error, $|\delta|$. The article averaged the
-# signed $\delta$. From a zero table on this cliff that happens to give the same curve, turned
-# over: every error is 0 or negative, because values only ever come down from their optimistic
-# start. From a start of -20, below every state's true value (about -10 at worst) though above the
-# true value of stepping into the cliff (about -109), the errors turn positive instead: a
-# quarter of them, against 0.2 % negative (the cliff steps), the rest exactly 0. And in a world with chance in it, such as the slippery cliff, errors of both signs
-# are common and a signed average lets them cancel:
+# <details><summary>Going deeper: why the size of the TD error, and not its sign?</summary>
+#
+# The article averaged the signed $\delta$. From zeros on this cliff that is the same curve
+# upside down: values only come down from an optimistic start, so no error is positive.
+#
+# That is luck. Start at −20, below the true values, and a quarter of the errors are positive;
+# only the falls (0.2 %) are negative. On the slippery cliff both signs are common, and a
+# signed average lets them cancel.
+#
+# </details>
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -103,31 +143,60 @@ for name, errors in [("cliff, from zeros", result.training_error), ("cliff, from
     print(f"{name:18} positive errors: {(errors > 0).mean():5.1%}  negative: {(errors < 0).mean():5.1%}  "
           f"mean delta {errors.mean():8.4f}  mean |delta| {np.abs(errors).mean():.4f}")
 
+# %%
+# Figure: Histograms of the signed TD errors of 2,000 episodes, on a log count: the plain cliff's errors sit at 0 and below, the slippery cliff's spread from -100 to +100 on both sides.
+fig, ax = plt.subplots(figsize=(10, 3.8), layout="constrained")
+plot_td_error_histograms(ax, {"cliff, from zeros": result.training_error, "slippery cliff": slippery})
+plt.show()
+
 # %% [markdown]
-# The slippery cliff's signed mean, about -0.03, hides errors that average about 8.4 in size:
-# a signed curve would look settled while the agent is still being surprised.
+# The slippery cliff's signed mean is about −0.03, yet its errors average 8.4 in size. A signed
+# curve would look settled while the agent is still surprised.
 #
 # ## The policy on the grid
 #
-# Each arrow is the greedy action of a cell; the colour is that action's value. Follow the
-# arrows from the start (bottom left, row 3, column 0): up, along row 2 just above the cliff,
-# and down into the goal. Q-learning learns the *shortest* path, right along the cliff edge.
+# Each arrow is a cell's greedy action; the colour is its value. From the start the arrows go
+# up, along row 2 just above the cliff, and down into the goal: the *shortest* path.
 
 # %%
+# Figure: The learned Q-table on the grid after 2,000 episodes: colour is each cell's best value, arrows are greedy moves along row 2, just above the cliff.
 plot_q_table(result.Qtable, env)
 plt.show()
 
 # %% [markdown]
+# ## A policy that loops
+#
+# What does the greedy policy do after only 30 episodes? Follow its arrows from the start:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+early = train(env, config.replace(n_training_episodes=30), progress=False).Qtable
+path = greedy_path(early, transition_table(env))
+print("greedy path after 30 episodes:", path)
+print("greedy evaluation:", evaluate_agent(env, config.max_steps, 1, early, None))
+
+# %%
+# Figure: The greedy path of a table trained for 30 episodes: up from the start, right along row 2 to column 6, then up to the top row and back down, forever.
+fig, ax = plt.subplots(figsize=(9, 3.2), layout="constrained")
+plot_paths(ax, {"after 30 episodes": path, "after 2,000 episodes": greedy_path(result.Qtable, transition_table(env))},
+           env)
+ax.annotate("up and down between\nthese two cells forever", xy=(6.1, 0.5), xytext=(7.3, 0.6),
+            arrowprops={"arrowstyle": "-|>"}, fontsize=9)
+ax.set_title("greedy paths from the start (grey: the cliff and the goal)")
+plt.show()
+
+# %% [markdown]
+# After 30 episodes the path goes up and down between two cells of column 6 forever. The cap
+# of 99 steps ends the episode: −99.
+#
 # ## The learned path as an animation
 #
-# `record_frames` plays one greedy episode in a world made with `render_mode="rgb_array"`,
-# stopping when it is terminated, truncated or `max_steps` long. `save_gif` writes the frames
-# as a looping GIF.
+# `greedy_frames` plays one greedy episode in a world made with `render_mode="rgb_array"`, a
+# frame per step. It stops at the episode's end, at `max_steps`, or when the path comes back to
+# a state by certain moves: from there it would loop forever. `save_gif` writes a GIF.
 #
-# The article's loop was `while not terminated or truncated`. Python reads that as
-# `(not terminated) or truncated`: once an episode is truncated the condition stays true and
-# the loop never stops. It had no step cap either, so a greedy policy that walks in circles
-# ran forever. The two readings differ exactly when an episode is truncated:
+# The article's loop, `while not terminated or truncated`, reads as `(not terminated) or
+# truncated`. Once an episode was truncated, it never stopped:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -136,25 +205,24 @@ print("not terminated or truncated   ->", not terminated or truncated, " (keeps 
 print("not (terminated or truncated) ->", not (terminated or truncated), "(stops)")
 
 # %%
+# NBVAL_CHECK_OUTPUT
 render_env = make_env("CliffWalking-v1", render_mode="rgb_array")
-frames = record_frames(render_env, result.Qtable, config.max_steps, seed=config.seed)
+for name, table in [("after 30 episodes", early), ("after 2,000 episodes", result.Qtable)]:
+    recording = greedy_frames(render_env, table, config.max_steps, seed=config.seed)
+    print(f"{name}: {len(recording.frames)} frames. {recording.note or 'The episode ended at the goal.'}")
+
+# %%
 Path("runs").mkdir(exist_ok=True)
-gif_path = save_gif(frames, "runs/greedy_path.gif", fps=4)
-print(len(frames), "frames")
+gif_path = save_gif(recording.frames, "runs/greedy_path.gif", fps=4)
 display(Image(filename=str(gif_path)))
 
 # %% [markdown]
 # ## Tracking with Weights & Biases
 #
-# W&B keeps every run's configuration, curves and media in one place. `start_run` never stops
-# at a login prompt: it goes **online** only when a key is already configured (`wandb login`,
-# or the `WANDB_API_KEY` variable) and the server answers within a few seconds, and runs
-# **offline** otherwise, writing the run to disk.
-# Upload an offline run later with the `wandb sync` command it prints. `mode="disabled"`
-# switches tracking off.
-#
-# We log per-episode reward, length and epsilon as W&B charts, the training figure as an
-# image, the GIF as a video, the Q-table as a table and the evaluation in the run summary.
+# W&B keeps every run's settings, curves and media in one place. `start_run` never waits for a
+# login. With a key (`wandb login`, or `WANDB_API_KEY`) it goes **online**; without one it
+# writes the run to disk, **offline**. We log the curves, the figure, the GIF, the table and
+# the evaluation.
 
 # %%
 from qlearn_helpers.command.tracking import log_results, log_training, start_run, sync_command
@@ -169,37 +237,32 @@ run.finish()
 plt.close("all")
 
 # %% [markdown]
-# To go online:
+# <details><summary>Going deeper: how do I go online?</summary>
 #
-# - **In JupyterLab or a terminal:** run `wandb login` once in a terminal (or set
-#   `WANDB_API_KEY`), then run this notebook again, or `WANDB_MODE=online make run`.
-# - **In Colab:** open the key icon (**Secrets**) in the left bar, add a secret named
-#   `WANDB_API_KEY` holding your key from wandb.ai/authorize, and switch on *Notebook access*.
-#   `start_run` reads it from there (`google.colab.userdata`); nothing asks you to type it. If
-#   the secret is missing or access is not granted, the run stays offline and says why.
-# - **Upload an offline run** later, from anywhere: `wandb sync` with the folder printed above
-#   (in Colab, prefix it with `!` in a cell).
+# - **JupyterLab or a terminal:** run `wandb login` once, then run this notebook again.
+# - **Colab:** add a secret `WANDB_API_KEY` (the key icon on the left) and allow notebook
+#   access.
+# - **Later:** `wandb sync` uploads the offline folder printed above.
+#
+# </details>
 #
 # ## Recap
 #
-# - Evaluate greedily; the best mean on CliffWalking is -13, and our agent reaches it.
-# - Moving averages make noisy training curves readable; average the TD error by its size.
-# - Arrows on the grid and a GIF show *what* was learned, not just how well.
-# - W&B tracks runs offline by default here; `wandb sync` uploads them.
+# - Judge a table by greedy evaluation: −13 at best on the cliff. Training reward also pays
+#   for exploring.
+# - Moving averages make noisy curves readable. Average the TD error by its size.
+# - Arrows, paths and a GIF show *what* was learned.
 #
 # ## Try this
 #
-# 1. Train with `config.replace(n_training_episodes=100)` and evaluate that table, then the same
-#    with 200 episodes. Look for -99 after 100 episodes: the greedy path still runs in a loop and
-#    never reaches the goal within the 99 steps. After 200 look for -13.
+# 1. Predict first: after 200 episodes, −13 or −99? Train `config.replace(n_training_episodes=200)`
+#    and evaluate. Look for −13. Then try `seed=1` and look for −99: one seed is one sample.
 # 2. Plot with `plot_training(result, window=50)`. Look for much noisier curves: the window
 #    trades smoothness for detail.
-# 3. Record the GIF of a table trained for 30 episodes. Look for where the greedy path goes
-#    wrong: along row 2 to column 6, then up, and back and forth between the two top cells of
-#    column 6. Look also for the recording stopping at `max_steps`: 100 frames.
+# 3. Record the GIF of the 30-episode table with `record_frames`. Look at its 11 frames: the
+#    recording stops where the loop closes, not after 99 steps.
 #
 # ## Check yourself
-
 
 # %%
 from qlearn_helpers.grading.quiz import quiz
@@ -210,63 +273,71 @@ quiz("06_evaluation")
 # <!-- answer key of quiz 06_evaluation: written from qlearn_helpers/grading/quizzes/06_evaluation.toml by the build -->
 # <details><summary><b>Reading without running the notebook?</b> Open this for the questions; each answer is folded under its question.</summary>
 #
-# **1. Why evaluate with the greedy policy instead of reading the training rewards?**
+# **1. Why judge a table by greedy evaluation, not by its training rewards?**
 #
-# - (a) Training rewards are not recorded.
-# - (b) Evaluation trains the agent further.
-# - (c) Training rewards include random exploring moves; the greedy policy is what was learned.
+# - (a) Training rewards include the random moves.
+# - (b) Training rewards are not recorded.
+# - (c) Greedy evaluation keeps training the table.
+# - (d) Greedy evaluation is faster.
 #
 # <details><summary>Answer</summary>
 #
-# **(c) Training rewards include random exploring moves; the greedy policy is what was learned.** With epsilon still about 0.4 at episode 2,000, training rewards understate the policy.
+# **(a) Training rewards include the random moves.** Epsilon is still 0.4 at episode 2,000. Greedy play shows what was learned, without the exploring.
 #
-# - Not (a): They are: result.episode_returns holds them.
-# - Not (b): Evaluation only plays; it never changes the table.
+# - Not (b): They are: result.episode_returns holds one per episode.
+# - Not (c): Evaluation only plays. It never changes the table.
+# - Not (d): It is quick, but that is not the reason: it measures a different thing.
 #
 # </details>
 #
-# **2. On the cliff, starting from zeros, every TD error is 0 or negative. Why plot |TD error| anyway?**
+# **2. From zeros on the cliff, every TD error is 0 or below. Why plot its size?**
 #
-# - (a) |TD error| is the loss that training minimises.
-# - (b) In a world with chance in it, such as the slippery cliff, errors of both signs are common and cancel in a signed average.
-# - (c) Negative numbers cannot be plotted.
+# - (a) |δ| is the loss that the update drives down to 0.
+# - (b) Negative numbers cannot be averaged.
+# - (c) A signed curve would always be 0.
+# - (d) Errors of both signs cancel in a signed average.
 #
 # <details><summary>Answer</summary>
 #
-# **(b) In a world with chance in it, such as the slippery cliff, errors of both signs are common and cancel in a signed average.** There the signed mean is about -0.03 while the errors average about 8.4 in size: the size is what says how surprised the agent still is.
+# **(d) Errors of both signs cancel in a signed average.** On the slippery cliff the signed mean is about -0.03, while the errors average about 8.4 in size.
 #
-# - Not (a): Tabular Q-learning applies its update rule; no loss is minimised. |TD error| only measures how far the values still are from their targets.
-# - Not (c): They can; the issue is cancelling, not plotting.
+# - Not (a): Each update is a step down ½δ² with the target held still, as DQN's loss is (chapters 10 and 12). But the target moves with the table: |δ| measures surprise.
+# - Not (b): They can. The trouble is cancelling: +8 and -8 average to 0.
+# - Not (c): Not from zeros on the cliff: there it is the |δ| curve turned upside down.
 #
 # </details>
 #
-# **3. Why does `record_frames` cap the episode at `max_steps`?**
+# **3. Predict: a 30-episode table's greedy path loops. Its evaluation with `max_steps=99`?**
 #
-# - (a) To make the animation faster.
-# - (b) A greedy policy can loop forever; the article's loop `while not terminated or truncated` never stopped once truncated, and had no cap.
-# - (c) GIFs cannot hold more than 99 frames.
+# - (a) -99.
+# - (b) -13.
+# - (c) -10.
+# - (d) It never returns.
 #
 # <details><summary>Answer</summary>
 #
-# **(b) A greedy policy can loop forever; the article's loop `while not terminated or truncated` never stopped once truncated, and had no cap.** Operator precedence made it `(not terminated) or truncated`.
+# **(a) -99.** Every step pays -1 until the cap ends the episode after 99 steps.
 #
-# - Not (a): Speed is set by fps; the cap stops endless episodes.
-# - Not (c): GIFs can be longer; the cap is about loops.
+# - Not (b): That is the best path's score. A path that loops never reaches the goal.
+# - Not (c): That counts the steps until the loop closes, where the GIF stops. The episode goes on.
+# - Not (d): The step cap ends every episode. The article's loop had none.
 #
 # </details>
 #
-# **4. What does W&B need to log a run in this course?**
+# **4. Predict: over 2,000 training episodes, the mean length of the last 500?**
 #
-# - (a) A network connection.
-# - (b) Nothing: without a key it runs offline, and `wandb sync` uploads later.
-# - (c) An account, logged in from the notebook first.
+# - (a) 99 steps.
+# - (b) About 38 steps.
+# - (c) 13 steps.
+# - (d) About 96 steps.
 #
 # <details><summary>Answer</summary>
 #
-# **(b) Nothing: without a key it runs offline, and `wandb sync` uploads later.** start_run never waits at a login prompt.
+# **(b) About 38 steps.** Epsilon is still near 0.4, so random moves make episodes about three times the best 13.
 #
-# - Not (a): Offline mode writes the run to disk.
-# - Not (c): The course never logs in from a notebook: no key means an offline run.
+# - Not (a): That would mean no episode reaches the goal.
+# - Not (c): That is the greedy path's length. Training still explores.
+# - Not (d): That is the first 500 episodes, when most run into the cap.
 #
 # </details>
 #

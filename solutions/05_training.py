@@ -133,7 +133,7 @@ print("greedy action at the start:", int(np.argmax(Qtable[36])), "(0 = up)")
 # On the slippery cliff a move has three outcomes, a third each. Each update overwrites the
 # value with the latest sample, so it jumps from outcome to outcome instead of averaging
 # them. With the slippery cliff's settings of chapter 8 (`WORLDS["CliffWalking, slippery"]`)
-# and `learning_rate=1.0`, the greedy policy is worth about −304 a walk (`greedy_return`),
+# and `learning_rate=1.0`, the greedy policy is worth about −304 per episode (`greedy_return`),
 # against about −67 with the tuned 0.1 and −64.7 for $Q^*$'s own greedy policy.
 #
 # A step size below 1 keeps part of the old value. That is an average over many samples,

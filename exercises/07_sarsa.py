@@ -77,3 +77,28 @@ fig, ax = plt.subplots(figsize=(9, 3.2), layout="constrained")
 plot_paths(ax, paths, env)
 ax.set_title("Greedy paths after 500 episodes, epsilon 0.1")
 plt.show()
+
+# %% [markdown]
+# ## Why? A question to think about
+#
+# **With epsilon at 0, both methods act greedily. Are Q-learning and SARSA then the same
+# algorithm?** (Sutton & Barto, 2018, Exercise 6.12.)
+#
+# <details><summary>A model answer</summary>
+#
+# Almost, but not quite. With greedy choices their targets agree: SARSA's $a'$ is the best
+# action of $s'$, so $Q(s', a') = \max_{a'} Q(s', a')$. What differs is *when* the next action is
+# chosen. SARSA chooses $a'$ **before** it updates $Q(s, a)$, and then takes it. Q-learning
+# chooses its next action **after** the update.
+#
+# The two orders differ only when the update changes a value of $s'$, that is when $s' = s$.
+# On the cliff that is common: every bump into a wall leaves the agent where it was. After the
+# bump, Q-learning sees the lowered value and may turn away; SARSA has already chosen to push
+# the wall again.
+#
+# Try it: `Config(n_training_episodes=50, max_epsilon=0.0, min_epsilon=0.0, decay_rate=0.0)`,
+# trained with `algorithm="q_learning"` and with `algorithm="sarsa"`. Episode 2 takes 21 steps
+# for Q-learning and 35 for SARSA, and the tables end up to 21 apart. Both greedy policies
+# still score −13.
+#
+# </details>

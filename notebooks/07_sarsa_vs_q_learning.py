@@ -18,10 +18,10 @@ if "google.colab" in sys.modules:
 # # Chapter 7 — SARSA vs Q-learning on the cliff
 #
 # **In this chapter you will**
-# - Meet SARSA and Expected SARSA, Q-learning's on-policy relatives.
+# - Meet SARSA and Expected SARSA, Q-learning's on-policy relatives, as boxed algorithms.
+# - See the three targets that one transition gives, drawn on the grid.
 # - Reproduce Sutton & Barto's cliff-walking comparison (Example 6.6) over 200 runs in seconds.
 # - See why Q-learning's *training* reward is worse while its *path* is better.
-# - Count the paths the runs really learned, and the runs whose greedy policy loops.
 # - Check learned tables against the exact optimum, and see when a fixed step size gets there.
 #
 # Reference: R. S. Sutton and A. G. Barto, *Reinforcement Learning: An Introduction*, 2nd
@@ -31,7 +31,7 @@ if "google.colab" in sys.modules:
 import matplotlib.pyplot as plt
 import numpy as np
 
-from qlearn_helpers import Config, make_env, train, transition_table
+from qlearn_helpers import Config, make_env, transition_table
 from qlearn_helpers.course.experiments import (
     BOOK_CLIFF,
     alpha_sweep,
@@ -42,35 +42,94 @@ from qlearn_helpers.course.experiments import (
     loops,
 )
 from qlearn_helpers.course.many_runs import evaluate_many
-from qlearn_helpers.course.oracle import value_iteration
-from qlearn_helpers.course.plots import cell_roles, plot_learning_curves, plot_paths
+from qlearn_helpers.course.oracle import bellman_q, value_iteration
+from qlearn_helpers.course.plots import (
+    cell_roles,
+    plot_learning_curves,
+    plot_paths,
+    plot_state_values,
+    plot_three_targets,
+    snapshot_tables,
+)
 
 # %% [markdown]
-# ## Three targets
+# ## Two questions about the same move
 #
-# All three methods update $Q(s, a) \leftarrow Q(s, a) + \alpha\,(\text{target} - Q(s, a))$;
-# they differ in how they value the next state $s'$:
+# Q-learning's agent takes a random action one step in ten. Yet its target assumes the best
+# action next. It learns the greedy policy's values while it behaves otherwise: it is
+# [*off-policy*](glossary.ipynb#off-policy). Its relatives value the policy they really follow,
+# random moves included: they are [*on-policy*](glossary.ipynb#on-policy).
 #
-# | method | target | learns the value of |
+# - Q-learning asks: what is this move worth if I act greedily from the next step on?
+# - [SARSA](glossary.ipynb#sarsa) asks: what is it worth for me, who acts at random one step in
+#   ten?
+#
+# ## The algorithms
+#
+# SARSA is named after what each update reads, $(S, A, R, S', A')$. It chooses its next action
+# *before* it updates, then takes it.
+#
+# ```text
+# SARSA, as the course runs it (Sutton & Barto, 2018, §6.4)
+# Input: step size α; discount γ; epsilon ε (fixed here); a step cap max_steps
+# Initialise Q(s, a) = 0 for every state s and action a
+# Loop for each episode:
+#     S ← env.reset()
+#     A ← epsilon_greedy(Q, S, ε)
+#     Loop up to max_steps times:
+#         take action A; observe R, S', terminated, truncated
+#         A' ← epsilon_greedy(Q, S', ε)           # choose the next action first
+#         future ← 0 if terminated else Q(S', A')
+#         Q(S, A) ← Q(S, A) + α · (R + γ · future − Q(S, A))
+#         S, A ← S', A'                            # and take A' next
+#         if terminated or truncated: end the episode
+# ```
+#
+# [Expected SARSA](glossary.ipynb#expected-sarsa) averages over the next actions instead, each
+# weighted by its epsilon-greedy chance: $\varepsilon / n$ each, plus $1 - \varepsilon$ for the
+# greedy one.
+#
+# ```text
+# Expected SARSA (§6.6): Q-learning's box of chapter 5, with another future
+#         future ← 0 if terminated else ε/n · Σ_a Q(S', a) + (1 − ε) · max_a Q(S', a)
+# ```
+#
+# All three move $Q(s, a)$ a fraction $\alpha$ towards $r + \gamma \cdot \text{future}$ (no
+# future after a terminal step). Only the future differs:
+#
+# | method | future, the value of $s'$ | learns the values of |
 # |---|---|---|
-# | Q-learning | $r + \gamma \max_{a'} Q(s', a')$ | the greedy policy ([off-policy](glossary.ipynb#off-policy)) |
-# | [SARSA](glossary.ipynb#sarsa) | $r + \gamma\, Q(s', a')$, with $a'$ the action it will really take | the epsilon-greedy policy it follows ([on-policy](glossary.ipynb#on-policy)) |
-# | [Expected SARSA](glossary.ipynb#expected-sarsa) | $r + \gamma \sum_{a'} \pi(a' \mid s')\, Q(s', a')$ | the epsilon-greedy policy, without the noise of sampling $a'$ |
-#
-# As before, the future term is dropped after a terminal transition. `train(...,
-# algorithm="sarsa")` and `train_many` run all three with the same loop and schedule.
+# | Q-learning | $\max_{a'} Q(s', a')$ | the greedy policy (off-policy) |
+# | SARSA | $Q(s', a')$, $a'$ the next action taken | the epsilon-greedy policy it follows (on-policy) |
+# | Expected SARSA | $\frac{\varepsilon}{n} \sum_{a'} Q(s', a') + (1 - \varepsilon) \max_{a'} Q(s', a')$ | the same, without sampling $a'$ |
 #
 # ## The book's experiment
 #
 # Epsilon stays at 0.1, $\alpha = 0.5$, $\gamma = 1$, 500 episodes. `train_many` runs 200
-# independent agents in lockstep with numpy, so all three methods take a few seconds.
+# independent agents at once, a few seconds per method.
 
 # %%
 # NBVAL_CHECK_OUTPUT
 print(BOOK_CLIFF)
 results = compare_algorithms("CliffWalking-v1", BOOK_CLIFF, n_runs=200, seed=0)
 
+# %% [markdown]
+# First, one transition in SARSA's first run: from 25 right to 26, above the cliff. The random
+# next action is *down*:
+
 # %%
+# Figure: One transition on the grid, from state 25 right to 26, with 26's four action values as triangles and a dashed next action down into the cliff; below, the three targets: Q-learning -18.8, SARSA -113.8, Expected SARSA -21.6.
+plot_three_targets(results["sarsa"].Qtables[0], make_env(), state=25, action=1, reward=-1, new_state=26,
+                   new_action=2, epsilon=0.1, discount_factor=1.0)
+plt.show()
+
+# %% [markdown]
+# Q-learning takes 26's best value. SARSA values the fall it will really make. Expected SARSA
+# weighs the fall at its chance, $0.1 / 4$: on average, SARSA's noisy targets come to the same.
+# The learning curves:
+
+# %%
+# Figure: Reward per episode over 500 episodes, mean of 200 runs with a 25-75 % band: Expected SARSA near -21, SARSA near -28, Q-learning lowest near -50.
 fig, ax = plt.subplots(figsize=(9, 4.5), layout="constrained")
 plot_learning_curves(ax, {alg: r.episode_returns for alg, r in results.items()}, smooth=10,
                      ylim=(-100, 0))
@@ -84,82 +143,109 @@ for alg, r in results.items():
           f"{r.episode_returns[:, 100:].mean():6.1f}")
 
 # %% [markdown]
-# As in the book, SARSA collects more per episode while it learns (about -28 here) than
-# Q-learning (about -50). Expected SARSA does better than both (about -21).
+# As in the book, SARSA collects more while it learns (about −28) than Q-learning (about −50).
+# Expected SARSA beats both (about −21).
 #
-# ## Which paths did they learn?
+# ## Why the better path earns less
 #
-# Each run has its own table, so each run has its own greedy path. We follow every run's greedy
-# policy from the start and count the paths. A path that comes back to a state it has visited
-# will go round forever: that run's greedy policy *loops* and never reaches the goal.
+# Q-learning's runs walk the cliff's edge. What is that worth with a random action one step in
+# ten? A *walker* follows a fixed path, acting at random with probability 0.1. Chapter 4's
+# Bellman expectation equation gives its exact values, in about a hundred sweeps:
 
 # %%
 # NBVAL_CHECK_OUTPUT
-model = transition_table(make_env())
+env = make_env()
+model = transition_table(env)
+UP, RIGHT, DOWN = 0, 1, 2
+rows, cols = np.divmod(np.arange(48), 12)
+
+
+def walker_values(row, epsilon=0.1):
+    """Exact values of walking along `row` with random actions at rate epsilon (gamma = 1)."""
+    path = np.where(rows <= row, RIGHT, UP)  # climb to the row, then go right ...
+    path[cols == 11] = DOWN  # ... and down the last column
+    pi = np.full((48, 4), epsilon / 4)
+    pi[np.arange(48), path] += 1 - epsilon  # the epsilon-greedy policy of that path
+    V = np.zeros(48)
+    for sweep in range(10_000):
+        new = (pi * bellman_q(model, V, 1.0)).sum(axis=1)  # one sweep of the Bellman expectation equation
+        if np.abs(new - V).max() < 1e-9:
+            return new, sweep
+        V = new
+
+
+walkers = {"along the edge (row 2)": 2, "one row up (row 1)": 1, "along the top (row 0)": 0}
+values = {name: walker_values(row) for name, row in walkers.items()}
+for name, (V, sweeps) in values.items():
+    steps = 2 * (3 - walkers[name]) + 11
+    print(f"{name:24} {steps} steps: -{steps} without random moves, {V[36]:7.2f} with them ({sweeps} sweeps)")
+
+# %%
+# Figure: Three grids of exact state values for a walker with 10 % random moves: along the cliff edge the start is worth -45.8, one row up -20.8, along the top row -22.3.
+fig, axes = plt.subplots(3, 1, figsize=(10, 8.5), layout="constrained")
+norm = plt.Normalize(min(V[cell_roles(model) == "stand"].min() for V, _ in values.values()), 0)
+for ax, (name, (V, _)) in zip(axes, values.items()):
+    row = walkers[name]
+    path = [36] + [r * 12 for r in range(2, row - 1, -1)] + [row * 12 + c for c in range(1, 12)] + \
+           [r * 12 + 11 for r in range(row + 1, 4)]
+    image = plot_state_values(ax, V, env, path=path, title=f"walker {name}: start worth {V[36]:.1f}", norm=norm)
+fig.colorbar(image, ax=axes, shrink=0.6, label="exact value with 10 % random moves (gamma = 1)")
+plt.show()
+
+# %% [markdown]
+# Without random moves the edge is best, −13. With them it is by far the worst, −45.8: there a
+# random *down* falls for −100. Q-learning values paths as if it never acted at random, so it
+# picks the edge, and its training reward pays for the falls. The on-policy methods value the
+# walk they really make. With epsilon decaying to zero, both would end on the optimal path
+# (Example 6.6).
+#
+# ## Which paths did they learn?
+#
+# Each run has its own greedy path. We count them. A path that comes back to a state goes round
+# forever: that run *loops*.
+
+# %%
+# NBVAL_CHECK_OUTPUT
 reaching = {}  # per algorithm: (path, share of runs) of every path that reaches the goal, most common first
 for alg, r in results.items():
     reaching[alg] = [(p, share) for p, share in common_greedy_paths(r.Qtables, model, top=None)
                      if not loops(p)]
     common = ", ".join(f"{len(p) - 1} steps: {share * len(r.Qtables):.0f}" for p, share in reaching[alg][:3])
-    print(f"{alg:15} runs that loop: {looping_runs(r.Qtables, model).sum():3d} of "
-          f"{len(r.Qtables)};  {len(reaching[alg])} different paths to the goal, most common: {common}")
-
-# %% [markdown]
-# > **Theory: on-policy and off-policy, in one picture** (Sutton & Barto, 2018, §6.4, §6.5,
-# > Example 6.6)
-# >
-# > Both follow the same epsilon-greedy behaviour. Q-learning's target uses
-# > $\max_{a'} Q(s', a')$, the action a greedy policy *would* take, so it learns the values of
-# > the greedy policy while behaving otherwise: **off-policy**. SARSA's target uses
-# > $Q(s', a')$ with the $a'$ it really takes next, random ones included, so it learns the values
-# > of the policy it follows: **on-policy**.
-# >
-# > *Intuition:* Q-learning asks "how good is this path if I never slip?", SARSA asks "how good
-# > is it for me, who takes a random action one step in ten?". The picture shows the answers: the most common
-# > greedy path of each method (the two most common for SARSA), with how many of the 200 runs
-# > learned exactly that path.
+    n = len(reaching[alg])
+    print(f"{alg:15} runs that loop: {looping_runs(r.Qtables, model).sum():3d} of {len(r.Qtables)}; "
+          f"{n} {'path reaches' if n == 1 else 'different paths reach'} the goal, most common: {common}")
 
 # %%
+# Figure: The most common greedy path of each method over 200 runs: Q-learning along the cliff edge (13 steps), Expected SARSA one row up (15 steps), SARSA's two most common along the top row (17 steps).
 paths = {}
 for alg, found in reaching.items():
     for rank, (path, share) in enumerate(found[:2 if alg == "sarsa" else 1], 1):
         label = alg if rank == 1 else f"{alg}, next most common"
         paths[f"{label}: {share * 200:.0f} of 200 runs"] = path
 fig, ax = plt.subplots(figsize=(11, 3.6), layout="constrained")
-plot_paths(ax, paths, make_env())
+plot_paths(ax, paths, env)
 ax.set_title("most common greedy paths over 200 runs each (grey: cliff and goal)")
 plt.show()
 
 # %% [markdown]
-# ## Why the better path earns less
+# Every Q-learning run learned the edge, and every Expected SARSA run the best walker's row 1.
+# SARSA's runs mostly took the top row, worth almost as much; 31 of them loop.
 #
-# Q-learning learns the greedy policy's values: the shortest path, right along the cliff edge
-# (13 steps), and every one of its 200 runs learned that same path. But it *follows* an
-# epsilon-greedy policy: one step in ten is a random action, and on the edge one random action in
-# four is *down*, into the cliff for -100 (one step in forty). Its training reward pays for that.
+# <details><summary>Going deeper: why do 31 SARSA runs loop?</summary>
 #
-# SARSA learns the value of the epsilon-greedy policy itself, and for a policy that acts at random now
-# and then the edge is a bad place. Its runs keep further from the cliff: their most common
-# paths take 17 steps. They do not agree on one path (42 different ones, of 17 or 19 steps as
-# the evaluation below shows), and 31 runs loop. Expected SARSA averages over
-# the next action instead of sampling it: the same on-policy values, with less noise, and here
-# all its runs learned one 15-step path.
+# SARSA's targets sample the random next action. With a step size of 0.5, one unlucky sample
+# moves a value by half its error, so values jitter. When training stops, some runs probably
+# have a bad greedy choice somewhere. Most loops push against the grid's edge; the others go
+# back and forth between two cells. Try this 1 tests the jitter idea.
 #
-# If epsilon decayed towards zero, both would converge to the optimal path (the book says so
-# in Example 6.6); with a fixed epsilon they answer different questions.
-#
-# Greedy evaluation of each run says the same (a looping run is cut at 100 steps and scores
-# -100). Why do 31 SARSA runs loop? With a fixed step size of 0.5, SARSA's values keep
-# jittering with the random moves in its targets, so when training stops some runs' greedy
-# choice in some cell is a bad one. Most of those runs push against the edge of the grid and
-# stay where they are; the others go back and forth between two cells:
+# </details>
 
 # %%
 # NBVAL_CHECK_OUTPUT
 for alg, r in results.items():
     greedy = evaluate_many("CliffWalking-v1", r.Qtables, 1, 100)[:, 0]
-    values, counts_of = np.unique(greedy, return_counts=True)
-    print(f"{alg:15}", ", ".join(f"{int(v)}: {c} runs" for v, c in zip(values, counts_of)))
+    scores, counts_of = np.unique(greedy, return_counts=True)
+    print(f"{alg:15} greedy evaluation:", ", ".join(f"{int(v)}: {c} runs" for v, c in zip(scores, counts_of)))
 cycles = []  # for each looping SARSA run: how many cells its loop goes round
 for q in results["sarsa"].Qtables:
     path = greedy_path(q, model)
@@ -169,24 +255,24 @@ print(f"SARSA's {len(cycles)} looping runs: {cycles.count(1)} stay in one cell (
       f"grid's edge), {cycles.count(2)} go back and forth between two cells")
 
 # %% [markdown]
-# Averaging the 200 tables first would draw one tidy path and hide all this: the 31 runs that
-# loop and the 42 different paths (Try this 3 draws it). Counting the runs' own paths shows what
-# they really learned.
+# A looping run is cut at 100 steps and scores −100.
 #
-# ## Step size: a reduced version of the book's comparison
+# <details><summary>Going deeper: how does the step size change the picture?</summary>
 #
-# The book (Section 6.6, Figure 6.3) compares the methods across step sizes $\alpha$. Here:
-# the mean reward of the first 100 episodes (the book's *interim performance*), 50 runs per
-# point. The book averages 50,000 runs, and adds a long-run curve over 100,000 episodes that
-# would take minutes here.
+# The book's Figure 6.3 compares step sizes. Here: the mean reward of the first 100 episodes,
+# 50 runs a point (the book: 50,000). Expected SARSA is best everywhere and keeps improving up
+# to $\alpha = 1$: its target samples nothing, so a large step amplifies no noise.
+#
+# </details>
 
 # %%
+# Figure: Mean reward of the first 100 episodes against the step size alpha from 0.1 to 1, 50 runs a point: Expected SARSA highest and rising, SARSA in the middle, Q-learning lowest.
 alphas = np.round(np.arange(0.1, 1.01, 0.1), 1)
 interim = alpha_sweep("CliffWalking-v1", BOOK_CLIFF.replace(n_training_episodes=100), alphas,
                       n_runs=50, seed=0)
 fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
-for alg, values in interim.items():
-    ax.plot(alphas, values, marker="o", label=alg)
+for alg, scores in interim.items():
+    ax.plot(alphas, scores, marker="o", label=alg)
 ax.set(xlabel="step size alpha", ylabel="mean reward, first 100 episodes", title="interim performance")
 ax.grid(alpha=0.3)
 ax.legend()
@@ -195,73 +281,50 @@ plt.show()
 # %%
 # NBVAL_CHECK_OUTPUT
 print("alpha          " + "".join(f"{a:7.1f}" for a in alphas))
-for alg, values in interim.items():
-    print(f"{alg:15}" + "".join(f"{v:7.1f}" for v in values))
+for alg, scores in interim.items():
+    print(f"{alg:15}" + "".join(f"{v:7.1f}" for v in scores))
 
 # %% [markdown]
-# Expected SARSA is best at every step size and keeps improving as $\alpha$ grows, up to
-# $\alpha = 1$: it has no sampled next action in its target, and on the cliff, where moves
-# are certain, that leaves no noise for a large step to amplify. Q-learning collects the
-# least at every step size shown here.
-#
 # ## Is the table right? The exact oracle
 #
-# The world is small and its model is known (`env.unwrapped.P`), so value iteration (chapter
-# 4) gives the optimal values $Q^*$ exactly. Then we watch Q-learning's table approach $Q^*$
-# as it trains, with the article's settings (a fixed step size $\alpha = 0.7$ and epsilon
-# decaying towards 0.05), except that episodes may last 200 steps instead of 99, so that long
-# slippery episodes are not cut short, and each stretch of training below has its own seed.
+# Value iteration (chapter 5) gives the exact $Q^*$, here at the article's $\gamma = 0.95$:
 
 # %%
 # NBVAL_CHECK_OUTPUT
-env = make_env()
 config = Config()  # the article's values, gamma 0.95
 Q_star, V_star = value_iteration(env, config.discount_factor)
 print(f"V*(start) = {V_star[36]:.4f}, the discounted value of 13 steps at -1")
 
 # %% [markdown]
-# > **Theory: when tabular Q-learning [converges](glossary.ipynb#convergence)** (Sutton & Barto, 2018, §6.5 and eq. 2.7 in
-# > §2.5; Watkins and Dayan, 1992)
+# > **Theory: when tabular Q-learning [converges](glossary.ipynb#convergence)** (Sutton & Barto,
+# > 2018, §6.5 and eq. 2.7 in §2.5; Watkins and Dayan, 1992)
 # >
-# > Q-learning's table converges to $Q^*$ (with probability 1) when every state-action pair
-# > keeps being updated forever, and each pair's step sizes $\alpha_1, \alpha_2, \dots$ satisfy
-# >
-# > $$\sum_t \alpha_t = \infty, \qquad \sum_t \alpha_t^2 < \infty$$
-# >
-# > (for example $\alpha_t = 1/t$). SARSA learns about the policy it follows, so it also needs
-# > that policy to become greedy in the limit while still exploring every action, for example
-# > with $\varepsilon = 1/t$ (§6.4; the proof is Singh, Jaakkola, Littman and Szepesvári,
-# > 2000). Such a policy is called [*GLIE*](glossary.ipynb#glie), "greedy in the limit with
-# > infinite exploration".
-# >
-# > *Intuition:* shrinking steps average out the noise in the targets; never-ending exploration
-# > makes sure no pair is left out.
-# >
-# > Our epsilon never drops below 0.05, so every pair keeps being tried. The step size stays
-# > at 0.7, which breaks the second condition, yet on the deterministic cliff the table gets
-# > there anyway: once the next state's values settle, each target is always the same number,
-# > so there is no noise to average out. On the slippery cliff the target depends on where the
-# > agent slipped, and a fixed step keeps chasing the latest sample:
+# > Q-learning's table converges to $Q^*$ (with probability 1) if every state-action pair keeps
+# > being updated, and each pair's step sizes satisfy
+# > $\sum_t \alpha_t = \infty$ and $\sum_t \alpha_t^2 < \infty$ (say $\alpha_t = 1/t$).
+# > SARSA also needs its policy to become greedy while still trying every action, such as
+# > $\varepsilon = 1/t$: [*GLIE*](glossary.ipynb#glie) (Singh et al., 2000). Shrinking steps
+# > average out the targets' noise.
+#
+# Our epsilon stays above 0.05, so every pair keeps being tried. But $\alpha$ stays at 0.7. One
+# run per world, 1,600 episodes of up to 200 steps, against $Q^*$:
 
 # %%
 # NBVAL_CHECK_OUTPUT
 checkpoints = [25, 50, 100, 200, 400, 800, 1600]
-errors_of = {}  # per world: the largest error at each checkpoint
+errors_of = {}  # per world: the largest error of the best actions' values at each checkpoint
 for env_id in ("CliffWalking-v1", "CliffWalkingSlippery-v1"):
-    world, settings = make_env(env_id), config.replace(env_id=env_id, max_steps=200)
+    world = make_env(env_id)
+    settings = config.replace(env_id=env_id, max_steps=200, n_training_episodes=checkpoints[-1])
     Q_exact, _ = value_iteration(world, settings.discount_factor)
     stand = np.flatnonzero(cell_roles(transition_table(world)) == "stand")
     best = Q_exact[stand].argmax(axis=1)
-    Qtable, errors, done = None, [], 0
-    for n in checkpoints:  # keep training the same table, n episodes in total
-        result = train(world, settings.replace(n_training_episodes=n - done, seed=n), Qtable,
-                       progress=False)
-        Qtable, done = result.Qtable, n
-        errors.append(np.abs(Qtable[stand, best] - Q_exact[stand, best]).max())
-    errors_of[env_id] = errors
-    print(f"{env_id:24} largest error after {checkpoints[-1]} episodes: {errors[-1]:.3g}")
+    _, tables = snapshot_tables(world, settings, checkpoints)
+    errors_of[env_id] = [np.abs(tables[n][stand, best] - Q_exact[stand, best]).max() for n in checkpoints]
+    print(f"{env_id:24} largest error after", ", ".join(f"{n}: {e:.2g}" for n, e in zip(checkpoints, errors_of[env_id])))
 
 # %%
+# Figure: The largest error of the learned values against the exact ones, log scale, over 1,600 episodes: the plain cliff reaches exactly 0 by 400 episodes, the slippery cliff stays near 5.
 fig, ax = plt.subplots(figsize=(7, 3.8), layout="constrained")
 for env_id, errors in errors_of.items():
     ax.semilogy(checkpoints, np.maximum(errors, 1e-16), marker="o", label=env_id)
@@ -272,32 +335,26 @@ ax.legend()
 plt.show()
 
 # %% [markdown]
-# (Each stretch of training restarts epsilon's decay from its maximum, which only helps
-# exploration. On the plain cliff the error is 0 after 1,600 episodes, drawn at the bottom of
-# the log scale, where it already is at 800; on the slippery cliff it is still about 5 reward
-# units after 1,600 episodes.)
+# On the plain cliff the error is exactly 0 from 400 episodes on (drawn at the bottom). Each
+# target there is always the same number once the next values settle. On the slippery cliff
+# the target depends on the slip, and a fixed step keeps chasing the latest sample.
 #
 # ## Recap
 #
-# - Q-learning is off-policy: it learns the greedy policy's values while exploring.
-# - SARSA and Expected SARSA are on-policy: they learn the values of the exploring policy,
-#   so with a fixed epsilon they prefer a safer path and collect more reward while learning.
-# - Count what the runs learned; an averaged table can hide the runs that loop.
-# - Value iteration gives the exact $Q^*$ of a known model: a check on any learned table. A
-#   fixed step size reaches it on a deterministic world, not on a stochastic one.
+# - Q-learning is off-policy: it values the greedy policy while exploring.
+# - SARSA and Expected SARSA are on-policy: they value the walk they really make, and keep off
+#   the edge.
+# - A fixed step size reaches $Q^*$ on a deterministic world, not on a stochastic one.
 #
 # ## Try this
 #
-# 1. Run `compare_algorithms` with `BOOK_CLIFF.replace(learning_rate=0.1)` and count the loops
-#    with `looping_runs`. Does a smaller step calm the jitter? Look for SARSA's loops falling
-#    from 31 to 12, and for something new: 5 Expected SARSA runs now loop, because a small step
-#    also learns more slowly. Give it `n_training_episodes=2_000` as well, and no run loops.
-# 2. Use `BOOK_CLIFF.replace(min_epsilon=0.01, max_epsilon=0.01)` (less exploration). Look for
-#    SARSA's most common path moving a row closer to the cliff edge (15 steps instead of 17),
-#    and for most Expected SARSA runs taking Q-learning's 13-step path along the edge.
-# 3. Draw `greedy_path(results["sarsa"].Qtables.mean(axis=0), model)` with `plot_paths`: the
-#    path of the averaged table. Here it is SARSA's most common path, which 57 of the 200 runs
-#    take; look for what it does not show: the 31 runs that loop.
+# 1. Predict: with `BOOK_CLIFF.replace(learning_rate=0.1)`, will fewer SARSA runs loop? Count
+#    with `looping_runs`. Look for 12 instead of 31, and 5 Expected SARSA loops: a small step
+#    learns slowly. With `n_training_episodes=2_000` too, look for none.
+# 2. Set `min_epsilon` and `max_epsilon` to 0.01. Look for SARSA's most common path moving a
+#    row down (15 steps), and most Expected SARSA runs taking the 13-step edge.
+# 3. Draw `greedy_path(results["sarsa"].Qtables.mean(axis=0), model)`, the averaged table's
+#    path. Look at what it hides: it is the path of 57 runs, and shows none of the 31 loops.
 #
 # ## Check yourself
 
@@ -312,61 +369,69 @@ quiz("07_sarsa_vs_q_learning")
 #
 # **1. Which target makes SARSA on-policy?**
 #
-# - (a) r alone.
-# - (b) r + gamma * Q(s', a'), with a' the action it will really take next.
-# - (c) r + gamma * max Q(s', .).
+# - (a) r + γ mean Q(s', .).
+# - (b) r + γ Q(s', a'), a' the next action taken.
+# - (c) r + γ max Q(s', .).
+# - (d) r + γ Q(s', a), a the action it just took.
 #
 # <details><summary>Answer</summary>
 #
-# **(b) r + gamma * Q(s', a'), with a' the action it will really take next.** It learns the values of the policy it follows, random moves included.
+# **(b) r + γ Q(s', a'), a' the next action taken.** It values the move it will really make, random ones included: the policy it follows.
 #
-# - Not (a): That is the target after a terminal transition, for every method.
-# - Not (c): That is Q-learning's target: the greedy policy's value.
+# - Not (a): That is Expected SARSA with ε = 1, every action equally likely.
+# - Not (c): That is Q-learning's target: the greedy policy's value, whatever the agent does next.
+# - Not (d): That reuses the old action. SARSA values s' by the action it takes there.
 #
 # </details>
 #
-# **2. With epsilon fixed at 0.1, why does Q-learning collect less reward while it trains?**
+# **2. Predict: a walker on the cliff edge, 10 % random moves, γ = 1. The start's value?**
 #
-# - (a) Its step size is larger.
-# - (b) It walks the edge of the cliff, where its random actions (one step in ten) sometimes drop it for -100.
-# - (c) It has not learned the shortest path.
+# - (a) -13.
+# - (b) -17.
+# - (c) About -22.
+# - (d) About -46.
 #
 # <details><summary>Answer</summary>
 #
-# **(b) It walks the edge of the cliff, where its random actions (one step in ten) sometimes drop it for -100.** Its target values the greedy path; its behaviour still explores.
+# **(d) About -46.** On the edge one random action in four falls, for -100. The lesson computes -45.8.
 #
-# - Not (a): All three use alpha = 0.5 in the book's experiment.
-# - Not (c): Its greedy path is the shortest, 13 steps.
+# - Not (a): That is the edge without random moves.
+# - Not (b): That is the top-row path without random moves.
+# - Not (c): That is the walker along the top row, far from the cliff.
 #
 # </details>
 #
-# **3. Why does a fixed step size alpha still reach Q* on the cliff with Q-learning?**
+# **3. With epsilon fixed at 0.1, why does Q-learning collect less while it trains?**
 #
-# - (a) Because epsilon decays.
-# - (b) The world is deterministic: once the next values settle the target has no noise, so a fixed step converges.
-# - (c) Fixed step sizes always converge.
+# - (a) It walks the edge, where random moves fall.
+# - (b) Its step size is larger.
+# - (c) It explores more than SARSA.
+# - (d) Its max overestimates the values of the moves.
 #
 # <details><summary>Answer</summary>
 #
-# **(b) The world is deterministic: once the next values settle the target has no noise, so a fixed step converges.** Decreasing step sizes are needed to average out noise, and here the target has none.
+# **(a) It walks the edge, where random moves fall.** Its target values the greedy path, but it still explores, and each fall costs -100.
 #
-# - Not (a): Epsilon decays on the slippery cliff too, and there the error stays: exploration decides which pairs get updated, not whether a fixed step settles.
-# - Not (c): In a stochastic world a fixed step keeps jittering around Q*.
+# - Not (b): All three use α = 0.5 here.
+# - Not (c): Both explore with ε = 0.1. Only where they walk differs.
+# - Not (d): On this deterministic cliff its values are exact in the end: there is no noise for the max to pick.
 #
 # </details>
 #
-# **4. Why count the runs' own greedy paths instead of drawing the path of the averaged table?**
+# **4. Why does a fixed step size still reach Q* on the plain cliff?**
 #
-# - (a) An average of tables need not be any run's table; its path may be one no run takes.
-# - (b) Averaging tables is not allowed in numpy.
-# - (c) All runs learn the same path.
+# - (a) Epsilon decays.
+# - (b) Fixed step sizes always converge.
+# - (c) α = 0.7 is small enough to average out the noise.
+# - (d) Each move has one outcome, so targets settle.
 #
 # <details><summary>Answer</summary>
 #
-# **(a) An average of tables need not be any run's table; its path may be one no run takes.** Counting shows what the runs really learned, and how many loop.
+# **(d) Each move has one outcome, so targets settle.** Once the next values settle, a target is always the same number: nothing to average.
 #
-# - Not (b): It is allowed; it just answers another question.
-# - Not (c): They do not: some SARSA runs loop without reaching the goal.
+# - Not (a): It decays on the slippery cliff too, and there the error stays.
+# - Not (b): Not where targets are noisy: on the slippery cliff the error stays near 5.
+# - Not (c): Even α = 1 gets there on the plain cliff. Its targets have no noise.
 #
 # </details>
 #
@@ -377,8 +442,8 @@ quiz("07_sarsa_vs_q_learning")
 #
 # Open [exercise 7 — SARSA](../exercises/07_sarsa.ipynb)
 # ([in Colab](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/exercises/07_sarsa.ipynb))
-# and write `sarsa_update`; its checker tells you what to fix. A worked version is in
-# `solutions/`, for afterwards.
+# and write `sarsa_update`, the update of the SARSA box; its checker tells you what to fix. A
+# worked version is in `solutions/`, for afterwards.
 #
 # **Next:** [Chapter 8 — Beyond CliffWalking](08_beyond_cliffwalking.ipynb): the same helpers
 # on slippery and other worlds.

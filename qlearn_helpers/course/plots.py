@@ -563,14 +563,14 @@ def plot_state_values(ax: Axes, V: np.ndarray, env: gym.Env, path: Sequence[int]
     middle = (image.norm.vmin + image.norm.vmax) / 2
     for s in np.flatnonzero(roles == "stand"):
         row, col = divmod(int(s), shape[1])
-        ax.text(col, row, f"{V[s]:.1f}", ha="center", va="center", fontsize=7.5,
+        ax.text(col, row, f"{V[s]:.1f}", ha="center", va="center", fontsize=7.5, zorder=3,
                 color="black" if V[s] > middle else "white")
     for s in np.flatnonzero(roles == "goal"):
         row, col = divmod(int(s), shape[1])
         ax.text(col, row, "G", ha="center", va="center", weight="bold")
     if path is not None:
         rows, cols = np.divmod(np.asarray(path), shape[1])
-        ax.plot(cols, rows, color=OKABE_ITO[1], lw=2.5, alpha=0.9, label="the path it means to walk")
+        ax.plot(cols, rows + 0.3, color=OKABE_ITO[1], lw=2.5, zorder=2, label="the path it means to walk")
         ax.legend(loc="upper left", bbox_to_anchor=(0, -0.18), fontsize=8, frameon=False)
     ax.set(title=title, xticks=range(shape[1]), yticks=range(shape[0]), xlabel="column", ylabel="row")
     return image

@@ -19,41 +19,62 @@ if "google.colab" in sys.modules:
 #
 # **In this chapter you will**
 # - Train the same helpers on a slippery cliff, on FrozenLake (slippery and not) and on Taxi.
+# - See what a slippery move does, and why the best policy keeps off the edge.
 # - Evaluate stochastic worlds properly: many seeds, many episodes, a confidence interval.
-# - Compare with each world's `reward_threshold` and with the exact optimum.
-# - Sweep the step size and the exploration rate, score the sweep by greedy evaluation, and run
-#   the same sweep on W&B.
+# - Compare with each world's `reward_threshold` and with the exact answers of value iteration.
+# - Sweep the step size and the exploration rate, and score the sweep by greedy evaluation.
 
 # %%
 import matplotlib.pyplot as plt
 import numpy as np
 
 from qlearn_helpers import Config, make_env, transition_table
-from qlearn_helpers.course.experiments import evaluate_runs, grid_sweep
+from qlearn_helpers.course.experiments import evaluate_runs, grid_sweep, student_t_95
 from qlearn_helpers.course.many_runs import evaluate_many, train_many
-from qlearn_helpers.course.oracle import greedy_return, value_iteration
-from qlearn_helpers.course.plots import cell_roles, plot_q_table, plot_sweep
+from qlearn_helpers.course.oracle import best_return, greedy_return, value_iteration
+from qlearn_helpers.course.plots import (
+    cell_roles,
+    plot_q_table,
+    plot_run_means,
+    plot_slips,
+    plot_sweep,
+    plot_worlds,
+)
 from qlearn_helpers.worlds import WORLDS
 
 # %% [markdown]
 # ## Four more worlds
 #
-# Nothing in the helpers is specific to the cliff: any Gymnasium world with a `Discrete`
-# observation space and a `Discrete` action space has a Q-table.
+# Any world with a `Discrete` set of states and of actions has a Q-table, and the helpers work
+# on it. This chapter's worlds, as Gymnasium draws them:
+
+# %%
+# Figure: Three worlds side by side as Gymnasium draws them: the 4 by 12 cliff with its start and goal, the 4 by 4 frozen lake with four holes, and Taxi's 5 by 5 map with four coloured stops.
+plot_worlds({name: make_env(env_id, render_mode="rgb_array") for name, env_id in [
+    ("CliffWalkingSlippery-v1", "CliffWalkingSlippery-v1"), ("FrozenLake-v1 (4 x 4)", "FrozenLake-v1"),
+    ("Taxi", WORLDS["Taxi"].env_id)]})
+plt.show()
+
+# %% [markdown]
+# - **CliffWalkingSlippery-v1** — the cliff, but a move goes its way only a third of the time,
+#   and otherwise slips to a side. The world is [*stochastic*](glossary.ipynb#stochastic).
+# - **FrozenLake-v1** — cross a 4 × 4 lake without falling into a hole; the only reward is 1,
+#   at the goal. It slips like the cliff unless `is_slippery=False`.
+# - **Taxi** — pick a passenger up and drop them off: 500 states, 6 actions, −1 a step, +20 a
+#   delivery, −10 a wrong pick-up or drop-off.
 #
-# - **CliffWalkingSlippery-v1** — the cliff, but each move goes in the intended direction only
-#   a third of the time; the other two thirds it slips to either side. The world is now
-#   [*stochastic*](glossary.ipynb#stochastic).
-# - **FrozenLake-v1** — reach the present across a frozen 4 × 4 lake without falling into a
-#   hole; reward 1 at the goal, 0 everywhere else. Slippery by default (again a third of moves
-#   go as intended); `is_slippery=False` makes it deterministic.
-# - **Taxi** — pick a passenger up and drop them at their destination on a 5 × 5 map: 500
-#   states, 6 actions, −1 a step, +20 for a delivery, −10 for a wrong pick-up or drop-off.
+# Where each action can take the agent from cell 25 of the slippery cliff:
+
+# %%
+# Figure: Four panels, one per action from cell 25 of the slippery cliff: each move goes its way or slips to either side with probability 1/3; right, down and left each fall into the cliff with probability 1/3, up never does.
+plot_slips(make_env("CliffWalkingSlippery-v1"), 25, columns=range(4), rows=range(1, 4))
+plt.show()
+
+# %% [markdown]
+# A move never slips backwards. So above the cliff every move but *up* can fall.
 #
-# Each world has hyperparameters tuned by hand, kept in one table, `WORLDS` (the explorer of
-# chapter 9 reads the same table; the sweep below shows how much the values matter). The
-# slippery worlds need a smaller step size (one slip should not overwrite what many steps
-# taught) and more episodes. The deterministic lake takes the article's own values:
+# Each world has hand-tuned hyperparameters in `WORLDS`, which chapter 9 reads too. The
+# slippery worlds take a smaller step size, so that one slip does not undo many steps:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -65,10 +86,14 @@ for name, world in worlds.items():
           f"gamma {c.discount_factor}  decay {c.decay_rate}  {world.env_kwargs or ''}")
 
 # %% [markdown]
-# Why not a faster epsilon decay on the deterministic lake? Its only reward is at the goal. With
-# a decay of 0.005 per episode instead of 0.0005, some runs stop exploring before they have
-# reached the goal even once, and their tables stay all zeros (chapter 3 showed why a table of
-# zeros cannot get out of that by itself). Ten runs of each:
+# <details><summary>Going deeper: why not a faster epsilon decay on the deterministic lake?</summary>
+#
+# Until a run reaches the goal once, every value stays 0. Ties then go to *left*, the lowest
+# action, into the wall, and only random moves can find the goal. With a decay of 0.005,
+# epsilon is 0.13 by episode 500. The floor of 0.05 keeps some random moves, but the goal
+# needs several in a row: some runs never get there.
+#
+# </details>
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -78,23 +103,29 @@ for decay in (lake.config.decay_rate, 0.005):
                       **lake.env_kwargs)
     never = int((runs.episode_returns.max(axis=1) == 0).sum())
     zeros = int((runs.Qtables == 0).all(axis=(1, 2)).sum())
-    print(f"decay {decay}: {never} of 10 runs never reached the goal; {zeros} tables are all zeros")
+    epsilon = lake.config.min_epsilon + (lake.config.max_epsilon - lake.config.min_epsilon) * np.exp(
+        -decay * (lake.config.n_training_episodes - 1))
+    print(f"decay {decay}: {never} of 10 runs never reached the goal in "
+          f"{lake.config.n_training_episodes} episodes; {zeros} tables are all zeros; last epsilon {epsilon:.3f}")
 
 # %% [markdown]
 # ## Evaluating a stochastic world
 #
-# On the cliff one greedy episode told us everything. Here the same policy can win or lose
-# by luck, so a single number means little. We train **10 independent runs** per world
-# (`train_many`, each run its own seed stream) and play **500 greedy episodes** with each
-# learned table. We report the mean and standard deviation over all 5,000 episodes, and a 95 %
-# [confidence interval](glossary.ipynb#confidence-interval) for the mean built from the 10 run means (the runs are the independent
-# units). With only 10 of them the interval uses Student's $t$ (2.26 standard errors either side,
-# `student_t_95(9)`), not the normal 1.96, which would make it about 13 % too narrow. For reference, `greedy_return` computes *exactly* what the
-# greedy policy of the optimal $Q^*$ (value iteration, chapter 5, with the world's discount)
-# averages within the same step limit: no sampling noise in that column, the *exact optimum*.
+# Here the same policy can win or lose by luck. So we train **10 runs** per world and play
+# **500 greedy episodes** with each table. We report the mean, and a 95 %
+# [confidence interval](glossary.ipynb#confidence-interval) built from the 10 run means, the
+# independent units. With 10 runs, use 2.26 standard errors each side (Student's $t$). The
+# normal 1.96 is 13 % too narrow.
+#
+# Two exact answers sit beside it, within the same step cap:
+#
+# - **Q\*'s greedy policy** (`greedy_return`): what value iteration's $Q^*$ collects, greedily.
+# - **The best possible** (`best_return`): the most *any* policy can collect. One that watches
+#   the clock may beat $Q^*$'s; chapter 11 grades by it.
 
 # %%
 # NBVAL_CHECK_OUTPUT
+print(f"student_t_95(9) = {student_t_95(9):.3f}")
 rows = []
 for name, world in worlds.items():
     config, kwargs, env_id = world.config, world.env_kwargs, world.env_id
@@ -102,68 +133,70 @@ for name, world in worlds.items():
     summary = evaluate_runs(env_id, result.Qtables, 500, config.max_steps, seed=1, **kwargs)
     env = make_env(env_id, **kwargs)
     Q_star, _ = value_iteration(env, config.discount_factor)
-    best = greedy_return(env, Q_star, config.max_steps)
-    rows.append((name, summary, best, env.spec.reward_threshold, result))
+    exact = greedy_return(env, Q_star, config.max_steps)
+    best = best_return(env, config.max_steps)
+    per_run = evaluate_many(env_id, result.Qtables, 500, config.max_steps, seed=1, **kwargs).mean(axis=1)
+    rows.append((name, summary, exact, best, env.spec.reward_threshold, result, per_run))
     low, high = summary["ci95"]
     threshold = env.spec.reward_threshold
-    print(f"{name:25} {summary['mean']:8.3f} ± {summary['std']:6.3f}  95% CI [{low:8.3f}, {high:8.3f}]"
-          f"  exact optimum {best:8.3f}  threshold {threshold if threshold is not None else '—'}")
+    print(f"{name:25} {summary['mean']:8.3f}  95% CI [{low:8.3f}, {high:8.3f}]  Q*'s greedy {exact:8.4f}"
+          f"  best possible {best:8.4f}  threshold {threshold if threshold is not None else '—'}")
+
+# %%
+# Figure: Four panels, one per world: the 10 runs' mean greedy returns as dots, the overall mean with its 95 % interval, and lines for Q*'s greedy policy and the reward threshold.
+fig, axes = plt.subplots(1, 4, figsize=(16, 4.2), layout="constrained")
+for ax, (name, summary, exact, best, threshold, result, per_run) in zip(axes, rows):
+    plot_run_means(ax, per_run, summary["ci95"], {"Q*'s greedy policy": exact, "reward_threshold": threshold},
+                   title=name)
+plt.show()
 
 # %% [markdown]
 # How to read it:
 #
-# - **FrozenLake, slippery** — the [threshold](glossary.ipynb#reward-threshold) is 0.7 (reach
-#   the goal 70 % of the time). Even the exact optimum only gets there about 74 % of the time
-#   within 100 steps: a third of all moves slip. Q-learning's mean, about 0.70, lands close to
-#   it, and its interval contains it. The interval is wide because the runs differ: nine of the
-#   ten score between 0.71 and 0.76, one only 0.36 (the cell below prints each run).
-# - **FrozenLake, not slippery** — every run reaches the goal in every one of its 500
-#   episodes: 1.000, with no spread at all.
-# - **Taxi** — its threshold of 8 is *above* what the exact optimum averages (about 7.9):
-#   the score depends on where passenger and destination happen to start, and no policy can
-#   change that. A learned table whose interval contains the optimum is as good as it gets,
-#   and a sample of episodes can land above 8 by luck (this interval reaches 8.1).
-# - **Slippery cliff** — no threshold is defined. Next to the cliff almost any move can slip
-#   into it (in the row above it, every move but *up*), so the optimal policy keeps off the
-#   edge and never risks a fall (checked below); the slips still make its way long, -64.7 on average. Q-learning is not there yet
-#   after 1,000 episodes: its interval, about [-81, -67], lies below the optimum.
-
-# %%
-# NBVAL_CHECK_OUTPUT
-for name, summary, best, threshold, result in rows:
-    world = worlds[name]
-    per_run = evaluate_many(world.env_id, result.Qtables, 500, world.config.max_steps, seed=1,
-                            **world.env_kwargs).mean(axis=1)
-    print(f"{name:25} each run's mean:", " ".join(f"{m:.2f}" for m in per_run))
-
-# %% [markdown]
+# - **FrozenLake, slippery.** The [threshold](glossary.ipynb#reward-threshold) is 0.7. $Q^*$'s
+#   greedy policy wins 74.0 % of the time, the best possible 74.4 %. Q-learning's 0.70 is close;
+#   its interval is wide because one run scores 0.36.
+# - **FrozenLake, not slippery.** Every episode of every run reaches the goal.
+# - **Taxi.** Its threshold of 8 is *above* the best possible, 7.93: where the passenger starts
+#   is luck. A sample can still land above 8.
+# - **Slippery cliff.** No threshold. Q-learning's interval, about [−81, −67], lies below
+#   $Q^*$'s −64.7: it is not done after 1,000 episodes.
+#
 # ## What the learned tables look like
+#
+# Here are the grid worlds' tables, each averaged over the 10 runs:
 
 # %%
+# Figure: The mean learned Q-table of three grid worlds, with greedy arrows: the slippery cliff keeps off the edge, the plain lake walks straight to the goal, the slippery lake points some arrows away from holes.
 fig, axes = plt.subplots(1, 3, figsize=(16, 3.6), layout="constrained")
-for ax, (name, summary, best, threshold, result) in zip(axes, rows[:3]):
+for ax, (name, summary, exact, best, threshold, result, per_run) in zip(axes, rows[:3]):
     world = worlds[name]
     plot_q_table(result.Qtables.mean(axis=0), make_env(world.env_id, **world.env_kwargs), ax=ax,
                  title=f"{name}: mean of 10 runs' tables")
 plt.show()
 
 # %% [markdown]
-# On the slippery cliff the arrows keep off the edge. In the row above the cliff they point
-# up: an up move that slips goes left or right along the row, never down into the cliff. The
-# rows above lead right, and in the last column the agent pushes *into* the wall: a move never
-# slips backwards, only to either side, so pushing right there can only stay, slip up, or slip
-# down towards the goal. At the start it pushes left into the wall for the same reason: that
-# can only stay or slip up. The slippery lake uses the same trick: at the top right, "up" can
-# leave the agent in place or slip left, but never down into the hole below. Several of its
-# arrows point away from the goal for that reason.
-#
-# These are the arrows of each world's averaged table (chapter 7 warned that an average can
-# hide what single runs do). Compared with the exact optimal policy of each world, cell by
-# cell:
+# Above the slippery cliff the arrows point *up*, which cannot fall. In the last column they
+# push *right* into the wall: that can only stay, slip up, or slip down towards the goal. Some
+# of the slippery lake's arrows point away from the goal for the same reason. The exact
+# optimal policies:
+
+# %%
+# Figure: The exact optimal Q-tables of the same three worlds by value iteration, with greedy arrows, for comparison with the learned ones.
+fig, axes = plt.subplots(1, 3, figsize=(16, 3.6), layout="constrained")
+for ax, name in zip(axes, list(worlds)[:3]):
+    world = worlds[name]
+    env = make_env(world.env_id, **world.env_kwargs)
+    plot_q_table(value_iteration(env, world.config.discount_factor)[0], env, ax=ax,
+                 title=f"{name}: exact Q* (value iteration)")
+plt.show()
+
+# %% [markdown]
+# And cell by cell:
 
 # %%
 # NBVAL_CHECK_OUTPUT
-for name, summary, best, threshold, result in rows[:3]:
+for name, summary, exact, best, threshold, result, per_run in rows[:3]:
     world = worlds[name]
     env = make_env(world.env_id, **world.env_kwargs)
     model = transition_table(env)
@@ -172,34 +205,28 @@ for name, summary, best, threshold, result in rows[:3]:
     optimal = np.isclose(Q_exact, Q_exact.max(axis=1, keepdims=True))  # every best action, ties too
     arrows = result.Qtables.mean(axis=0).argmax(axis=1)
     wrong = int((~optimal[cells, arrows[cells]]).sum())
-    per_run = [int((~optimal[cells, q.argmax(axis=1)[cells]]).sum()) for q in result.Qtables]
+    own = [int((~optimal[cells, q.argmax(axis=1)[cells]]).sum()) for q in result.Qtables]
     line = (f"{name:25} not an optimal move: averaged table {wrong} of {len(cells)} cells, "
-            f"each run's own table {per_run}")
+            f"each run's own table {own}")
     if world.env_id.startswith("CliffWalking"):
         moves = Q_exact[cells].argmax(axis=1)
         falls = (model.prob[cells, moves] * (model.reward[cells, moves] <= -100)).sum(axis=1)
         line += f"\n{'':25} the optimal move's chance of falling, in the worst cell: {falls.max():.2f}"
     print(line)
+    print(f"{'':25} each run's mean greedy return: {' '.join(f'{m:.2f}' for m in per_run)}")
 
 # %% [markdown]
-# The averaged tables point the optimal way in every cell, and the optimal policy on the
-# slippery cliff never risks a fall. Yet there the runs score below the optimum: each run's
-# own table is off in 1 to 8 of its 37 cells, and the average smooths that away, as chapter 7
-# warned. The run that is off in 8 cells is the one that scores -98. On the slippery lake, the
-# run that scores 0.36 is one of the two that are off in 2 cells.
+# The averaged tables are optimal in every cell. Yet each run's own table is off in a few
+# cells, which the average hides (chapter 7). The cliff run off in 8 cells scores −98.
 #
 # ## A [sweep](glossary.ipynb#sweep): step size × exploration
 #
-# How much do the hyperparameters matter? For each pair of step size $\alpha$ and fixed
-# exploration rate $\varepsilon$, 20 runs of 300 episodes of Q-learning on the plain cliff.
-# Two scores per pair:
-#
-# - **greedy evaluation** — what the runs learned: each run's greedy policy played once
-#   (the cliff is deterministic), cut at 100 steps, so a looping policy scores -100;
-# - **training reward** — what they earned while learning: the mean reward of the last 100
-#   training episodes, random moves included.
+# For each step size $\alpha$ and fixed $\varepsilon$: 20 runs of 300 episodes on the plain
+# cliff, and two scores. **Greedy evaluation** is what was learned (a loop scores −100).
+# **Training reward**, over the last 100 episodes, is what was earned, random moves included.
 
 # %%
+# Figure: Two heat maps over step size and epsilon: greedy evaluation is -13 almost everywhere except the smallest step size with small epsilons; training reward is best for the smallest epsilons in every row.
 alphas = [0.1, 0.3, 0.5, 0.7, 0.9]
 epsilons = [0.01, 0.05, 0.1, 0.2, 0.4]
 base = Config(n_training_episodes=300, discount_factor=1.0, max_steps=1_000)
@@ -221,24 +248,16 @@ print("alpha 0.1, mean greedy reward for each epsilon:",
       ", ".join(f"{eps}: {score:.1f}" for eps, score in zip(epsilons, greedy_score[0])))
 
 # %% [markdown]
-# The two scores disagree. By training reward, small epsilons win in every row: the agent
-# with a large epsilon keeps stepping off the edge by random exploration, and that is counted.
-# The rule "small epsilon is best" is built into this score. By greedy evaluation 22 of the 25
-# pairs learned the best path, -13, in every run; only the smallest step size, 0.1, falls short
-# with the three smallest epsilons: after 300 episodes those runs have not finished learning.
-# Score a sweep by what you want to know: the policy, or the reward collected while learning.
+# The scores disagree. By training reward, small epsilons win every row: a large one keeps
+# stepping off the edge. By greedy evaluation, 22 of 25 pairs learned the best path in every
+# run; only $\alpha = 0.1$ with small epsilons is not done yet. Score a sweep by what you want
+# to know.
 #
-# ## The same sweep on many machines: W&B Sweeps
+# <details><summary>Going deeper: the same sweep on many machines, with W&B Sweeps</summary>
 #
-# A [W&B Sweep](https://docs.wandb.ai/guides/sweeps) runs the same grid on as many machines as
-# you like: the same five step sizes and five exploration rates, three seeds each (75 runs of
-# 500 episodes). Each run is the course's own `train` command, an online W&B run that reports
-# the greedy evaluation as `eval/mean_reward`. A sweep is coordinated by W&B's server, so it
-# needs a W&B account. The sweep file ships inside the package: `python -m qlearn_helpers sweep`
-# writes it as `cliffwalking.yaml` into the current folder, wherever the course is installed
-# (a clone of the course also has it as `sweeps/cliffwalking.yaml`).
-#
-# In a terminal:
+# A [W&B Sweep](https://docs.wandb.ai/guides/sweeps) runs this grid, with 3 seeds, on as many
+# machines as you like. Each run is the course's `train` command. It needs a W&B account. In a
+# terminal:
 #
 # ```bash
 # wandb login                                 # once: paste your API key
@@ -247,8 +266,7 @@ print("alpha 0.1, mean greedy reward for each epsilon:",
 # wandb agent <entity>/<project>/<sweep id>   # start one on each machine
 # ```
 #
-# In Colab, add your W&B API key as a secret named `WANDB_API_KEY` (the key icon in the left
-# bar), then run in a cell:
+# In Colab, add your key as a secret named `WANDB_API_KEY`, then:
 #
 # ```ipython
 # import os
@@ -259,26 +277,24 @@ print("alpha 0.1, mean greedy reward for each epsilon:",
 # !wandb agent --count 5 <entity>/<project>/<sweep id>        # 5 of the 75 runs, then stop
 # ```
 #
+# </details>
+#
 # ## Recap
 #
-# - The helpers work on any toy-text world with discrete spaces.
-# - Evaluate stochastic worlds over many runs and episodes; report a spread and an interval.
-# - `reward_threshold` is a convention, not a law: compare with the exact optimum too.
-# - Score a sweep by greedy evaluation; training reward also counts the exploring.
+# - The helpers work on any world with discrete states and actions. The exact answers also
+#   need a model, which Blackjack lacks (chapter 5).
+# - On a stochastic world, evaluate many runs and report an interval.
+# - `reward_threshold` is a convention: compare with the exact answers too.
 #
 # ## Try this
 #
-# 1. Train FrozenLake, slippery, with `learning_rate=0.7` instead of 0.1 (same 10 runs, same
-#    evaluation). Look at the mean and the interval: the mean drops from about 0.70 to about
-#    0.53, far from the optimum of 0.74, and the interval gets about twice as wide.
-# 2. Train Taxi for 500 episodes instead of 2,000. Look for the mean dropping far below the
-#    optimum of about 7.9 (to about -22).
-# 3. Repeat the sweep with 1,000 episodes (`base.replace(n_training_episodes=1_000)`). Look for
-#    the top row of the greedy map (alpha 0.1) catching up: every pair now scores -13, while
-#    the training-reward map keeps its pattern.
+# 1. Predict: with `learning_rate=0.7`, does the slippery lake's mean go up or down? Look for
+#    about 0.53 instead of 0.70, with an interval twice as wide.
+# 2. Train Taxi for 500 episodes instead of 2,000. Look for the mean falling to about −22.
+# 3. Sweep with `base.replace(n_training_episodes=1_000)`. Look for the top row (alpha 0.1)
+#    catching up to −13, while the training map keeps its pattern.
 #
 # ## Check yourself
-
 
 # %%
 from qlearn_helpers.grading.quiz import quiz
@@ -289,63 +305,88 @@ quiz("08_beyond_cliffwalking")
 # <!-- answer key of quiz 08_beyond_cliffwalking: written from qlearn_helpers/grading/quizzes/08_beyond_cliffwalking.toml by the build -->
 # <details><summary><b>Reading without running the notebook?</b> Open this for the questions; each answer is folded under its question.</summary>
 #
-# **1. Why report a confidence interval on slippery worlds?**
+# **1. Why report a confidence interval on a slippery world?**
 #
-# - (a) Because slippery worlds have no exact optimum.
-# - (b) To make the numbers look better.
-# - (c) The same policy wins or loses by luck, so a mean over a sample needs its uncertainty.
+# - (a) So that the interval contains the optimum.
+# - (b) Slippery worlds have no exact answer.
+# - (c) The greedy policy acts at random there.
+# - (d) The same policy wins or loses by luck.
 #
 # <details><summary>Answer</summary>
 #
-# **(c) The same policy wins or loses by luck, so a mean over a sample needs its uncertainty.** The interval comes from the runs' means, the independent units.
+# **(d) The same policy wins or loses by luck.** So a mean over a sample needs its uncertainty. The interval comes from the run means, the independent units.
 #
-# - Not (a): They do: value iteration still gives it, shown beside the mean.
-# - Not (b): An interval shows how unsure a number is, up or down.
+# - Not (a): The interval says how unsure the mean is. Whether it contains the optimum is what you then read off.
+# - Not (b): They do: value iteration gives Q* and the exact return of its greedy policy.
+# - Not (c): The policy is fixed. The world's slips are what is random.
 #
 # </details>
 #
-# **2. Taxi's reward_threshold is 8, yet the exact optimum averages about 7.9. What follows?**
+# **2. Predict: the best possible win rate on the slippery 4 × 4 lake, within 100 steps?**
 #
-# - (a) The learned table is broken.
-# - (b) Value iteration is wrong on Taxi.
-# - (c) No policy reaches the threshold on average; a learned table near 7.9 is as good as it gets.
+# - (a) 1.0.
+# - (b) About 0.70.
+# - (c) 0.36.
+# - (d) 0.744.
 #
 # <details><summary>Answer</summary>
 #
-# **(c) No policy reaches the threshold on average; a learned table near 7.9 is as good as it gets.** Where passenger and destination start is luck that no policy controls.
+# **(d) 0.744.** Just above the threshold of 0.7, because a third of all moves slip. Q*'s greedy policy gets 0.740.
 #
-# - Not (a): Its interval contains the optimum.
-# - Not (b): It is exact for the model; the threshold is a convention.
+# - Not (a): Only without slips. Here some slips lead towards holes whatever you do.
+# - Not (b): That is the threshold, and about what Q-learning's runs average.
+# - Not (c): That is the mean of one unlucky run.
 #
 # </details>
 #
-# **3. Why score the sweep by greedy evaluation rather than training reward?**
+# **3. Taxi's reward_threshold is 8, but the best possible averages 7.93. What follows?**
 #
-# - (a) Training reward includes the exploring moves, so it favours small epsilon by construction.
-# - (b) Training reward is not recorded by train_many.
-# - (c) Greedy evaluation is faster.
+# - (a) No policy reaches 8 on average.
+# - (b) The learned table is broken.
+# - (c) Value iteration is wrong on Taxi.
+# - (d) Taxi needs γ = 1 to reach 8.
 #
 # <details><summary>Answer</summary>
 #
-# **(a) Training reward includes the exploring moves, so it favours small epsilon by construction.** The greedy score asks what was learned; training reward asks what was earned while exploring.
+# **(a) No policy reaches 8 on average.** Where passenger and destination start is luck that no policy controls. A table near 7.93 is as good as it gets.
 #
-# - Not (b): It is: episode_returns.
-# - Not (c): It is cheap, but the reason is what it measures.
+# - Not (b): Its interval contains 7.93.
+# - Not (c): It is exact for the model. The threshold is a convention.
+# - Not (d): The best possible, 7.93, already counts every policy, whatever its γ.
 #
 # </details>
 #
-# **4. On the slippery cliff, why do some arrows in the last column point into the wall?**
+# **4. Why score the sweep by greedy evaluation, not by training reward?**
 #
-# - (a) A move never slips backwards, only sideways: pushing the wall can only stay, slip up, or slip down towards the goal.
-# - (b) The agent has not learned those cells.
-# - (c) The plot's arrows are drawn for FrozenLake's action numbers.
+# - (a) Training reward is not recorded by train_many.
+# - (b) Greedy evaluation is faster.
+# - (c) Training reward is the same for every pair.
+# - (d) Training reward counts the exploring moves.
 #
 # <details><summary>Answer</summary>
 #
-# **(a) A move never slips backwards, only sideways: pushing the wall can only stay, slip up, or slip down towards the goal.** Moving down instead can slip left, out of the last column; from the row above the cliff, that is a cell where every move but up risks a fall.
+# **(d) Training reward counts the exploring moves.** So it favours small epsilons by construction. Greedy evaluation asks what was learned.
 #
-# - Not (b): The exact optimal policy does the same: the lesson compares the arrows with it.
-# - Not (c): Each world's own action numbering is used, and tested.
+# - Not (a): It is: episode_returns.
+# - Not (b): It is cheap, but the reason is what it measures.
+# - Not (c): It differs a lot: the sweep's right-hand map shows it.
+#
+# </details>
+#
+# **5. On the slippery cliff, why do the arrows just above the cliff point up?**
+#
+# - (a) The plot uses FrozenLake's action numbers.
+# - (b) Up can slip only sideways, never down.
+# - (c) The agent has not learned those cells.
+# - (d) Up is the shortest way to the goal.
+#
+# <details><summary>Answer</summary>
+#
+# **(b) Up can slip only sideways, never down.** A move never slips backwards. Every other move there falls with probability 1/3.
+#
+# - Not (a): Each world's own numbering is used, and tested.
+# - Not (c): The exact optimal policy does the same.
+# - Not (d): The goal is to the right. Up is the only move there that cannot fall.
 #
 # </details>
 #
@@ -354,10 +395,9 @@ quiz("08_beyond_cliffwalking")
 # %% [markdown]
 # ## Your turn
 #
-# This chapter has no exercise of its own. Take a world from above and tune it yourself:
-# train with `train_many`, evaluate with `evaluate_runs`, and try to bring the interval closer
-# to the exact optimum with fewer episodes than `WORLDS` uses. To practise the update rules
-# once more, [exercise 7 — SARSA](../exercises/07_sarsa.ipynb) runs on any of these worlds.
+# Take a world from above and tune it yourself. Train with `train_many`, evaluate with
+# `evaluate_runs`, and bring the interval closer to the exact answer with fewer episodes than
+# `WORLDS` uses.
 #
 # **Next:** [Chapter 9 — The explorer](09_explorer.ipynb): every knob at once, redrawn in
 # seconds.

@@ -19,38 +19,36 @@ if "google.colab" in sys.modules:
 #
 # **In this chapter you will**
 # - Change every knob of tabular learning and see what it does a moment later.
+# - Predict what a change will do before you make it, then run it and check.
 # - Judge a setting by several runs and the spread between them, not by one lucky run.
 # - See how the table's starting value decides whether a greedy learner explores at all.
-# - Try the experiments of chapters 3 to 8 on other worlds and with other algorithms.
 
 # %% [markdown]
 # [← Chapter 8 — Beyond CliffWalking](08_beyond_cliffwalking.ipynb)
 #
 # ## What you see
 #
-# Every change of a control trains a few agents from scratch, each with its own random
-# [seed](glossary.ipynb#seed) (`train_many` from chapter 7), [evaluates](glossary.ipynb#evaluation)
-# each [greedy](glossary.ipynb#greedy) policy, and redraws the picture:
+# Each change of a control trains a few agents from scratch, each with its own
+# [seed](glossary.ipynb#seed), and redraws the picture:
 #
-# - **left**: the reward of each training episode, smoothed, as the mean over the runs (line)
-#   and the middle half of the runs (band);
-# - **right**: the Q-table averaged over the runs. On a grid world the colour of a cell is its
-#   best value, the arrow its greedy action; a cell whose actions all still have the same
-#   value gets no arrow. Taxi's states are not grid cells, so there you see the whole table;
-# - **above the picture** (in the live explorer): the greedy evaluation (100 episodes per
-#   run) with a 95 % [confidence interval](glossary.ipynb#confidence-interval) of its mean,
-#   and how long retraining and drawing took.
+# - **left**: each training episode's reward, smoothed: the mean over the runs (line) and their
+#   middle half (band);
+# - **right**: the Q-table averaged over the runs. On a grid, colour is a cell's best value and
+#   the arrow its greedy action. Taxi's states are not grid cells, so there you see the table;
+# - **above** (in the live explorer): the [greedy evaluation](glossary.ipynb#evaluation), 100
+#   episodes per run, with a 95 % [confidence interval](glossary.ipynb#confidence-interval).
 #
-# Choosing a world loads the hyperparameters that work there (the table of worlds that
-# chapter 8 uses); from then on they are yours to change. The first picture below is the
-# starting point drawn once as a plain image, so it shows even where widgets cannot run (on
-# GitHub, or in Colab before you run the cell); keep it to compare with. The live explorer is
-# under it.
+# Choosing a world loads its tuned settings from chapter 8's `WORLDS`. The first picture is
+# the start, drawn as a plain image so that it shows even where widgets cannot run. The live
+# explorer is under it.
 
 # %%
-from IPython.display import display
+# Figure: The explorer's starting picture on CliffWalking: the learning curve of 5 Q-learning runs over 500 episodes, and their averaged Q-table on the grid with greedy arrows along the cliff edge.
+import matplotlib.pyplot as plt
+from IPython.display import Image, display
 
-from qlearn_helpers.course.explorer import Explorer, Settings, retrain
+from qlearn_helpers.course.explorer import Explorer, Settings, draw, retrain
+from qlearn_helpers.course.plots import plot_start_sweep
 from qlearn_helpers.worlds import WORLDS
 
 explorer = Explorer()
@@ -58,75 +56,169 @@ display(explorer.snapshot())
 explorer.widget()
 
 # %% [markdown]
-# ## Where the table starts
+# ## Four experiments: predict, then run
 #
-# Every cell of the Q-table starts at the same value $Q_0$ (the control *initial Q*; the article
-# and `Config` use 0). That value is a guess, and it steers a greedy learner (epsilon 0):
+# Each experiment asks you to predict first. Write your guess down, then run the cell or move
+# the sliders, then read what to look for. The cells use the explorer's own `retrain` and
+# `draw`, so the sliders give the same numbers.
 #
-# $$Q(s, a) \leftarrow Q(s, a) + \alpha\,\big(r + \gamma \max_{a'} Q(s', a') - Q(s, a)\big)$$
+# ### 1. Where the table starts
 #
-# On CliffWalking every step costs −1, so every true value is below 0 and a start at 0 is
-# **optimistic**: each action the learner tries drops below the untried ones, so the untried
-# ones look better and it tries them next. A start at −100 is **pessimistic**: a step that
-# costs −1 lifts the tried action above the untried ones, so the learner keeps repeating it.
-# On FrozenLake the only reward is 1 at the goal, so 0 is not optimistic there, while a start
-# of 1 is (Sutton & Barto, 2nd ed., 2018, section 2.6, "Optimistic Initial Values").
+# Every cell of the table starts at the same value $Q_0$ (the control *initial Q*; the article
+# uses 0). Take a *greedy* learner: epsilon 0, so it never moves at random.
 #
-# The cell below trains five greedy runs per row with the explorer's own `retrain`:
+# **Predict:** on CliffWalking, does it find the goal from $Q_0 = 0$? From $Q_0 = -100$? And
+# on the not-slippery lake, where the only reward is 1 at the goal, from 0 or from 1?
 
 # %%
 # NBVAL_CHECK_OUTPUT
 greedy = dict(max_epsilon=0.0, min_epsilon=0.0, decay_rate=0.0)
-for world, start in [("CliffWalking", 0.0), ("CliffWalking", -100.0),
-                     ("FrozenLake, not slippery", 0.0), ("FrozenLake, not slippery", 1.0)]:
-    config = WORLDS[world].config.replace(initial_value=start, **greedy)
-    _, summary = retrain(Settings(world, config=config))
-    print(f"{world:25} initial Q {start:7.1f}: greedy evaluation {summary['mean']:6.1f} per episode")
+starts = [0.0, -5.0, -10.0, -15.0, -19.0, -19.9, -20.0, -20.5, -30.0, -50.0, -100.0]
+cliff_scores = []
+for start in starts:
+    config = WORLDS["CliffWalking"].config.replace(initial_value=start, **greedy)
+    _, summary = retrain(Settings("CliffWalking", config=config))
+    cliff_scores.append(summary["mean"])
+print("CliffWalking, greedy evaluation for each initial Q:",
+      ", ".join(f"{q:g}: {m:.0f}" for q, m in zip(starts, cliff_scores)))
+for start in (0.0, 1.0):
+    config = WORLDS["FrozenLake, not slippery"].config.replace(initial_value=start, **greedy)
+    _, summary = retrain(Settings("FrozenLake, not slippery", config=config))
+    print(f"FrozenLake, not slippery, initial Q {start:g}: greedy evaluation {summary['mean']:.1f}")
+
+# %%
+# Figure: A greedy learner's evaluation on the cliff against the value its table starts at: -13 from 0 and -5, -15 from -10 to -19.9, and -99 (it never reaches the goal) from -20 down, with a dashed line at -20.
+fig, ax = plt.subplots(figsize=(9, 3.8), layout="constrained")
+plot_start_sweep(ax, starts, cliff_scores, line=-1 / (1 - 0.95),
+                 line_label="r / (1 - gamma) = -1 / 0.05 = -20: paying -1 for ever")
+plt.show()
 
 # %% [markdown]
-# With epsilon 0 the runs make no random choice at all, so all five agree. On the cliff the
-# optimistic start finds the best path (−13) and the pessimistic one never reaches the goal
-# within the 99-step cap (−99). On the lake a start at 0 never finds the goal (every value stays
-# 0, so the learner keeps taking the first action), and the optimistic start of 1 does.
+# **Look for** the drop at −20. From 0 and −5 the learner finds the best path, −13. From −10 to −19.9 it still reaches the goal, by a 15-step path. From −20
+# down it never does (−99).
+#
+# Why −20? Every step pays $r = -1$, and paying −1 for ever is worth
+# $r / (1 - \gamma) = -20$ at $\gamma = 0.95$. Bump into a wall, and the target is
+# $-1 + 0.95\,Q_0$. That is below $Q_0$ only when $Q_0 > -20$. Then a tried move drops below the
+# untried ones, and the learner tries another: the start explores for it. From $-20$ down, a
+# tried move rises above the untried ones, and the learner repeats it forever. Chapter 3
+# teaches this in full.
+#
+# Between −20 and the true values the learner finds *a* path. Once it has one, the untried
+# moves still at $Q_0$ look worse than that path, so it never tries them.
+#
+# On the lake, 0 finds nothing: every value stays 0, and the tie goes to *left*, into the
+# wall. A start of 1 is **optimistic** there: above every true value (Sutton & Barto, 2018,
+# §2.6).
+#
+# ### 2. Safe or short
+#
+# Epsilon fixed at 0.1 on CliffWalking (untick *decay epsilon*, *epsilon start* 0.1), as in
+# chapter 7, but with the explorer's other settings.
+#
+# **Predict:** which collects more reward while learning, `q_learning` or `sarsa`? Which has
+# the shorter greedy path?
+
+# %%
+# NBVAL_CHECK_OUTPUT
+fixed = WORLDS["CliffWalking"].config.replace(max_epsilon=0.1, decay_rate=0.0)
+pictures = {}
+for algorithm in ("q_learning", "sarsa"):
+    settings = Settings("CliffWalking", algorithm, config=fixed)
+    result, summary = retrain(settings)
+    pictures[algorithm] = draw(settings, result)
+    print(f"{algorithm:10} last 20 training episodes: {result.episode_returns[:, -20:].mean():6.1f} per episode;"
+          f"  greedy evaluation {summary['mean']:.0f}")
+
+# %%
+# Figure: The explorer's picture for Q-learning with epsilon fixed at 0.1: the learning curve ends near -42, and the arrows of row 2 run right along the cliff edge.
+display(Image(data=pictures["q_learning"]))
+
+# %%
+# Figure: The explorer's picture for SARSA with epsilon fixed at 0.1: the learning curve ends near -22, and the arrows climb away from the cliff edge.
+display(Image(data=pictures["sarsa"]))
 
 # %% [markdown]
+# **Look for** the trade of chapter 7. SARSA earns more while it learns, about −22 a late
+# episode against −42. Q-learning's greedy path is shorter: −13 against −17. In row 2, just
+# above the cliff, Q-learning's arrows run right along the edge. SARSA's point up, away from
+# it.
+#
+# ### 3. Why discount?
+#
+# *FrozenLake, not slippery*, with *gamma* at 1.0: no discount.
+#
+# **Predict:** the lake pays 1 at the goal and nothing else. Will the greedy evaluation stay
+# at 1?
+
+# %%
+# NBVAL_CHECK_OUTPUT
+settings = Settings("FrozenLake, not slippery", config=WORLDS["FrozenLake, not slippery"].config.replace(
+    discount_factor=1.0))
+result, summary = retrain(settings)
+print(f"gamma 1: greedy evaluation {summary['mean']:.1f}; the start's row, averaged over the runs: "
+      f"{result.Qtables.mean(axis=0)[0]}")
+
+# %%
+# Figure: The explorer's picture for the not-slippery lake with gamma 1: cells without arrows, because every action is worth 1, and a greedy evaluation of 0.
+display(Image(data=draw(settings, result)))
+
+# %% [markdown]
+# **Look for** cells without arrows: their actions all tie. Without a discount, and with no
+# cost per step, every path to the goal is worth 1. The table can no longer tell a short path
+# from a long one. At the start every action is worth 1, the tie goes to the lowest action,
+# *left*, and *left* walks into the wall forever: 0.
+#
+# ### 4. Explore long enough
+#
+# *FrozenLake, not slippery*, with three *decay rates*: 0.05, 0.01 and the tuned 0.0005.
+#
+# **Predict:** with a fast decay, epsilon reaches its floor within a hundred episodes. Will the
+# runs still find the goal?
+
+# %%
+# NBVAL_CHECK_OUTPUT
+lake = WORLDS["FrozenLake, not slippery"].config
+for decay in (0.05, 0.01, 0.0005):
+    settings = Settings("FrozenLake, not slippery", config=lake.replace(decay_rate=decay))
+    result, summary = retrain(settings)
+    found = int((result.episode_returns.max(axis=1) > 0).sum())
+    print(f"decay {decay:<6}: {found} of {settings.runs} runs reached the goal while training; "
+          f"greedy evaluation {summary['mean']:.1f}")
+    if decay == 0.05:
+        fast = draw(settings, result)
+
+# %%
+# Figure: The explorer's picture for the not-slippery lake with decay rate 0.05: the learning curve stays at 0 and the table has no arrows, because no run ever reached the goal.
+display(Image(data=fast))
+
+# %% [markdown]
+# **Look for** a flat curve at 0 with the fastest decay: no run ever reached the goal, so the
+# table stays all zeros. At 0.01 two of the five runs found the goal while training, and one
+# learned the way: 0.2. At the tuned 0.0005 all five find it: 1.
+#
 # ## Recap
 #
-# - Step size, discount and exploration interact; the right values depend on the world.
-# - Where the table starts is a choice too: optimistic values make even a greedy learner explore.
-# - Always look at several runs: one run can be lucky or unlucky.
+# - Step size, discount and exploring interact; the right values depend on the world.
+# - Where the table starts is a choice too. On the cliff a greedy learner explores only from
+#   starts above $r / (1 - \gamma) = -20$.
+# - Look at several runs: one run can be lucky or unlucky.
 # - Greedy evaluation, not training reward, tells how good the learned policy is.
 #
-
-# %% [markdown]
 # ## Try this
 #
-# 1. **Optimism by hand.** CliffWalking, untick *decay epsilon* and set *epsilon start* and
-#    *epsilon floor* to 0. Look for the greedy learner still scoring −13. Now set *initial Q* to
-#    −100 and look at the arrows and the evaluation: it drops to −99. Then pick *FrozenLake, not
-#    slippery*, set epsilon to 0 the same way, and raise *initial Q* from 0 to 1: look for the
-#    evaluation going from 0 to 1.
-# 2. **Safe or short.** CliffWalking, untick *decay epsilon* and set *epsilon start* to 0.1 (with
-#    no decay, epsilon stays at its start). Switch *algorithm* between `q_learning` and `sarsa`:
-#    which one collects more reward while learning, and which one has the shorter greedy path?
-#    Look at the curve's last episodes (about -42 for Q-learning, -22 for SARSA, with the explorer's settings: not
-#    chapter 7's, whose runs end near -50 and -25), at the
-#    evaluation (-13 against -17), and at the arrows of the row just above the cliff: right
-#    along the edge for Q-learning, up and away from it for SARSA (chapter 7's result).
-# 3. **Why discount?** *FrozenLake, not slippery* with *gamma* at 1.0. Look for cells that lose
-#    their arrow (their actions are tied) or point away from the goal, and for the evaluation
-#    dropping to 0. Why can the table no longer tell a short path from a long one, and which
-#    action does a tie pick? (The lowest, *left*: at the start every action is worth 1, and
-#    left walks into the wall for ever.)
-# 4. **Explore long enough.** *FrozenLake, not slippery* with *decay rate* 0.05: look at the
-#    curve, which stays at 0 because no run ever reaches the goal. At 0.01 look for an
-#    evaluation between 0 and 1 (0.2: two of the five runs found the goal while training, and
-#    one of them learned the way); at the tuned 0.0005 it is 1.
+# Predict each answer before you move a slider.
+#
+# 1. **A third algorithm.** Set up experiment 2 and choose `expected_sarsa`. Predict its
+#    greedy path's length, between 13 and 17. Look for −15, the row-1 path of chapter 7.
+# 2. **How many runs?** *FrozenLake, slippery*, with *runs* at 1, 5 and 20. Predict which
+#    interval is narrowest. Look for 1 run giving an interval of no width at all: one run
+#    cannot show how runs differ. Then look for it narrowing from 5 runs to 20.
+# 3. **Fewer episodes.** *Taxi*, with *episodes* at 500 instead of 2,000. Look for the
+#    evaluation falling from about 7.9 to about −20.
 
 # %% [markdown]
 # ## Check yourself
-#
-
 
 # %%
 from qlearn_helpers.grading.quiz import quiz
@@ -137,63 +229,71 @@ quiz("09_explorer")
 # <!-- answer key of quiz 09_explorer: written from qlearn_helpers/grading/quizzes/09_explorer.toml by the build -->
 # <details><summary><b>Reading without running the notebook?</b> Open this for the questions; each answer is folded under its question.</summary>
 #
-# **1. The explorer trains several runs and shows their mean and middle half. Why not one run?**
+# **1. Why does the explorer train several runs and show their spread?**
 #
-# - (a) One run's result depends on its own random choices; the spread says whether a setting is reliable.
-# - (b) One run would be too fast to see.
-# - (c) The runs learn from each other.
+# - (a) Averaging the runs' tables gives the best table.
+# - (b) One run's result depends on its own luck.
+# - (c) One run would be too fast to see.
+# - (d) The runs learn from each other.
 #
 # <details><summary>Answer</summary>
 #
-# **(a) One run's result depends on its own random choices; the spread says whether a setting is reliable.** A wide band, or runs far from the mean, means the same setting can go either way.
+# **(b) One run's result depends on its own luck.** A wide band, or runs far apart, means the same setting can go either way.
 #
-# - Not (b): Speed is not the point: one run can be lucky.
-# - Not (c): They are independent: each has its own seed and table.
+# - Not (a): Chapter 7 showed that an average can hide what the runs do.
+# - Not (c): Speed is not the point: one run can be lucky.
+# - Not (d): They are independent: each has its own seed and its own table.
 #
 # </details>
 #
-# **2. With epsilon 0 and a table starting at 0, a greedy learner finds the -13 path on CliffWalking. Why?**
+# **2. Predict: a greedy learner on the cliff, its table starting at -15. Does it reach the goal?**
 #
-# - (a) Every true value is negative, so 0 is optimistic: a tried action drops below the untried ones, which the learner then tries.
-# - (b) CliffWalking has no randomness, so no exploring is needed.
-# - (c) The explorer adds random moves anyway.
+# - (a) Only with epsilon above 0.
+# - (b) Yes, by the 13-step path.
+# - (c) Yes: -15 is above -20.
+# - (d) No: -15 is below every true value.
 #
 # <details><summary>Answer</summary>
 #
-# **(a) Every true value is negative, so 0 is optimistic: a tried action drops below the untried ones, which the learner then tries.** The starting values do the exploring (Sutton & Barto, section 2.6).
+# **(c) Yes: -15 is above -20.** A wall bump's target, -1 + 0.95 × (-15) = -15.25, drops below -15, so it tries another move. Here it finds a 15-step path.
 #
-# - Not (b): A deterministic world still has to be discovered; a start at -100 never finds the goal.
-# - Not (c): With epsilon 0 there are none: all runs agree.
+# - Not (a): With epsilon 0 the starting values do the exploring.
+# - Not (b): It reaches the goal, but by 15 steps: untried moves at -15 look worse than the path it found.
+# - Not (d): That is not the dividing line. Only starts at -20 or below get stuck.
 #
 # </details>
 #
 # **3. Why is the training-reward curve a poor measure of the learned policy?**
 #
-# - (a) It is smoothed.
-# - (b) It only shows the first run.
-# - (c) It includes the random moves of exploration; the greedy evaluation above the picture measures the policy alone.
+# - (a) It only shows the first run, not the others.
+# - (b) It is in other units than the evaluation.
+# - (c) It includes the random moves of exploring.
+# - (d) It is smoothed.
 #
 # <details><summary>Answer</summary>
 #
-# **(c) It includes the random moves of exploration; the greedy evaluation above the picture measures the policy alone.** Training reward is what was earned while exploring, not what was learned.
+# **(c) It includes the random moves of exploring.** It is what was earned while exploring. The greedy evaluation measures the policy alone.
 #
-# - Not (a): Smoothing makes it readable; it still counts the exploring moves.
-# - Not (b): It is the mean over the runs, with their middle half as a band.
+# - Not (a): It is the mean over the runs, with their middle half as a band.
+# - Not (b): Both are rewards per episode.
+# - Not (d): Smoothing makes it readable; it still counts the exploring moves.
 #
 # </details>
 #
-# **4. On FrozenLake, not slippery, gamma 1 makes the greedy evaluation drop to 0. Why?**
+# **4. On the not-slippery lake, gamma 1 makes the greedy evaluation 0. Why?**
 #
 # - (a) The lake becomes slippery.
-# - (b) Without discount and with no step cost, every path to the goal is worth 1: actions tie, and the tie-break can walk into a wall for ever.
-# - (c) Gamma 1 makes the values diverge.
+# - (b) The values grow without bound and diverge.
+# - (c) Gamma 1 stops the agent exploring.
+# - (d) All paths are then worth 1: actions tie.
 #
 # <details><summary>Answer</summary>
 #
-# **(b) Without discount and with no step cost, every path to the goal is worth 1: actions tie, and the tie-break can walk into a wall for ever.** A discount below 1 makes a shorter path worth more, so the values tell paths apart.
+# **(d) All paths are then worth 1: actions tie.** With no discount and no step cost, length does not count. The tie goes to left, into the wall, forever.
 #
 # - Not (a): Gamma does not change the world, only how the agent values it.
-# - Not (c): They stay at most 1: the only reward is 1 at the goal.
+# - Not (b): They stay at most 1: the only reward is 1, at the goal.
+# - Not (c): Exploring depends on epsilon, not on gamma.
 #
 # </details>
 #
@@ -202,9 +302,9 @@ quiz("09_explorer")
 # %% [markdown]
 # ## Your turn
 #
-# This chapter has no exercise of its own: the explorer *is* the exercise. Pick one question
-# from the Try this list, predict the answer before you move a slider, then check it. When
-# you want to write code again, chapter 10 adds a fourth algorithm and its exercise.
+# This chapter has no exercise of its own: the explorer *is* the exercise. Pick a question of
+# your own, predict the answer, then move the sliders to check it. Chapter 10 adds a fourth
+# algorithm and its exercise.
 #
 # [← Chapter 8 — Beyond CliffWalking](08_beyond_cliffwalking.ipynb) ·
 # **Next:** [Chapter 10 — Double Q-learning →](10_double_q_learning.ipynb)

@@ -14,9 +14,11 @@ from ..transitions import grid_shape, transition_table
 
 if TYPE_CHECKING:
     import gymnasium as gym
+    from matplotlib.collections import PolyCollection
+    from matplotlib.colors import Normalize
+    from matplotlib.image import AxesImage
 
     from ..config import Config
-
     from ..training import TrainingResult
     from ..transitions import Transitions
 
@@ -202,12 +204,12 @@ def plot_sweep(ax: Axes, table: np.ndarray, alphas: Sequence[float], epsilons: S
     return ax
 
 
-
 # --- chapters 5-9: one update on the grid, a table filling in, what was learned against what was
 # earned, the three targets, the worlds side by side
 
 OKABE_ITO = ("#0072B2", "#E69F00", "#009E73", "#CC79A7", "#56B4E9", "#D55E00", "#F0E442", "#000000")
-"""Okabe and Ito's colour-blind-safe palette: blue, orange, green, purple, sky blue, vermillion, yellow, black."""
+"""Okabe and Ito's colour-blind-safe palette: blue, orange, green, purple, sky blue, vermillion, yellow,
+black."""
 
 
 def snapshot_tables(env: gym.Env, config: Config, at: Sequence[int],
@@ -275,8 +277,9 @@ def _grid_background(ax, env, columns=None, rows=None):
 
 
 def plot_q_triangles(ax: Axes, Qtable: np.ndarray, env: gym.Env, states: Sequence[int] | None = None,
-                     norm=None, cmap: str = "viridis", outline: Sequence[int] = (), write: bool = False,
-                     columns: Sequence[int] | None = None, rows: Sequence[int] | None = None):
+                     norm: Normalize | None = None, cmap: str = "viridis", outline: Sequence[int] = (),
+                     write: bool = False, columns: Sequence[int] | None = None,
+                     rows: Sequence[int] | None = None) -> PolyCollection:
     """Every Q(s, a) of a grid world as a triangle of its cell, pointing the way the action moves.
 
     states: the cells to fill (default: every cell the agent stands on); outline: cells to
@@ -323,14 +326,13 @@ def _action_name(env, action):
     return names[action] if names else f"action {action}"
 
 
-def _curved_arrow(ax, start, end, text, color, rad=0.6, dashed=False):
-    """An arrow from one cell's centre to another's, bowed to one side so that it hides no number."""
+def _curved_arrow(ax, start, end, text, color, rad=0.6):
+    """An arrow between two points, bowed to one side so that it hides no number, with its label."""
     ax.annotate("", xy=end, xytext=start,
-                arrowprops={"arrowstyle": "-|>", "color": color, "lw": 2, "ls": "--" if dashed else "-",
+                arrowprops={"arrowstyle": "-|>", "color": color, "lw": 2,
                             "connectionstyle": f"arc3,rad={rad}", "shrinkA": 8, "shrinkB": 8})
-    if text:
-        ax.text(max(start[0], end[0]) + 0.45, (start[1] + end[1]) / 2, text, color=color, ha="left",
-                va="center", fontsize=9, bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": color})
+    ax.text(max(start[0], end[0]) + 0.45, (start[1] + end[1]) / 2, text, color=color, ha="left",
+            va="center", fontsize=9, bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": color})
 
 
 def plot_td_update(Qtable: np.ndarray, env: gym.Env, state: int, action: int, reward: float, new_state: int,
@@ -371,7 +373,7 @@ def plot_td_update(Qtable: np.ndarray, env: gym.Env, state: int, action: int, re
               fontsize=9, ha="left", va="center")
     grid.text(c0 - 0.45, r0 + 0.45, "s", fontsize=11, weight="bold", va="bottom")
     grid.text(c1 - 0.45, r1 + 0.45, "s'", fontsize=11, weight="bold", va="bottom")
-    grid.set_title(f"one step of experience, and the two rows of the Q-table it touches", fontsize=10)
+    grid.set_title("one step of experience, and the two rows of the Q-table it touches", fontsize=10)
     marks = [(old, "old Q(s, a)", OKABE_ITO[0], "o"), (target, "target", OKABE_ITO[1], "*"),
              (new, "new Q(s, a)", OKABE_ITO[2], "D")]
     for x, label, color, marker in marks:
@@ -406,8 +408,8 @@ def plot_table_filling(snapshots: Mapping[int, np.ndarray], env: gym.Env, episod
 
     missing = [n for n in episodes if n not in snapshots or n - 1 not in snapshots]
     if missing:
-        raise QLearnError(f"snapshots must hold the tables after n - 1 and n episodes for each n in episodes; "
-                          f"missing for {missing}")
+        raise QLearnError(f"snapshots must hold the tables after n - 1 and n episodes for each n in "
+                          f"episodes; missing for {missing}")
     low = min(float(np.min(snapshots[n])) for n in episodes)
     norm = SymLogNorm(linthresh=1.0, vmin=min(low, -1.0), vmax=0.0)
     nrows = -(-len(episodes) // ncols)
@@ -449,7 +451,7 @@ def plot_schedule_and_returns(result: TrainingResult, window: int = 50) -> Figur
 
 def plot_learned_and_earned(ax: Axes, result: TrainingResult, checkpoints: Sequence[int],
                             greedy: Sequence[float], window: int = 100, best: float | None = None) -> Axes:
-    """The greedy policy's score at checkpoints (what was learned) over the training reward (what was earned)."""
+    """The greedy score at checkpoints (what was learned) over the training reward (what was earned)."""
     smooth = moving_average(result.episode_returns, window)
     used = min(window, max(len(result.episode_returns), 1))
     ax.plot(np.arange(len(smooth)) + used, smooth, color=OKABE_ITO[0],
@@ -495,10 +497,10 @@ def three_targets(Qtable: np.ndarray, state: int, action: int, reward: float, ne
                                                           **step)}
 
 
-def plot_three_targets(Qtable: np.ndarray, env: gym.Env, state: int, action: int, reward: float, new_state: int,
-                       new_action: int, epsilon: float, discount_factor: float,
+def plot_three_targets(Qtable: np.ndarray, env: gym.Env, state: int, action: int, reward: float,
+                       new_state: int, new_action: int, epsilon: float, discount_factor: float,
                        columns: Sequence[int] = range(5), rows: Sequence[int] = range(1, 4)) -> Figure:
-    """One transition on the grid, and the target each of Q-learning, SARSA and Expected SARSA builds from it."""
+    """One transition on the grid, and the targets Q-learning, SARSA and Expected SARSA build from it."""
     import matplotlib.pyplot as plt
     from matplotlib.colors import Normalize
 
@@ -522,8 +524,8 @@ def plot_three_targets(Qtable: np.ndarray, env: gym.Env, state: int, action: int
     grid.text(c1 + 0.9 * dx + 0.3, r1 - 0.9 * dy, f"a' = {_action_name(env, new_action)}: the next action,\n"
               "drawn at random this time", color=OKABE_ITO[3], fontsize=9, va="center",
               bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": OKABE_ITO[3]})
-    grid.set_title(f"one transition, s = {state} to s' = {new_state}, and the row Q(s', .) that every target reads",
-                   fontsize=10)
+    grid.set_title(f"one transition, s = {state} to s' = {new_state}, and the row Q(s', .) that every "
+                   "target reads", fontsize=10)
     n = len(row)
     formulas = {
         "q_learning": ("Q-learning\nr + gamma max Q(s', .)", row.max()),
@@ -541,13 +543,13 @@ def plot_three_targets(Qtable: np.ndarray, env: gym.Env, state: int, action: int
                   va="center", fontsize=9, bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": color})
     line.set(yticks=range(len(names)), yticklabels=[formulas[n][0] for n in names],
              xlabel="target: what this one transition says Q(s, a) is worth",
-             title=f"three targets from the same transition (epsilon = {epsilon:g}, gamma = {discount_factor:g})")
+             title=f"three targets from one transition (epsilon = {epsilon:g}, gamma = {discount_factor:g})")
     line.grid(alpha=0.3, axis="x")
     return fig
 
 
-def plot_state_values(ax: Axes, V: np.ndarray, env: gym.Env, path: Sequence[int] | None = None, title: str = "",
-                      norm=None, cmap: str = "cividis"):
+def plot_state_values(ax: Axes, V: np.ndarray, env: gym.Env, path: Sequence[int] | None = None,
+                      title: str = "", norm: Normalize | None = None, cmap: str = "cividis") -> AxesImage:
     """A grid world's state values as a heat map with each value written in its cell, and a path over it.
 
     Returns the image, for a colour bar.
@@ -559,7 +561,8 @@ def plot_state_values(ax: Axes, V: np.ndarray, env: gym.Env, path: Sequence[int]
         raise QLearnError(f"env: {env.spec.id} states are not grid cells, so there is no grid to draw")
     roles = cell_roles(transition_table(env))
     values = np.ma.masked_array(np.asarray(V, dtype=float), mask=roles != "stand")
-    image = ax.imshow(values.reshape(shape), cmap=plt.get_cmap(cmap).with_extremes(bad="lightgrey"), norm=norm)
+    image = ax.imshow(values.reshape(shape), cmap=plt.get_cmap(cmap).with_extremes(bad="lightgrey"),
+                      norm=norm)
     middle = (image.norm.vmin + image.norm.vmax) / 2
     for s in np.flatnonzero(roles == "stand"):
         row, col = divmod(int(s), shape[1])
@@ -577,7 +580,10 @@ def plot_state_values(ax: Axes, V: np.ndarray, env: gym.Env, path: Sequence[int]
 
 
 def plot_worlds(worlds: Mapping[str, gym.Env], seed: int = 0) -> Figure:
-    """Each world as Gymnasium draws it after reset(seed), side by side: {title: env made with render_mode='rgb_array'}."""
+    """Each world as Gymnasium draws it after reset(seed), side by side.
+
+    worlds: {title: an env made with render_mode="rgb_array"}.
+    """
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, len(worlds), figsize=(4.6 * len(worlds), 3.4), layout="constrained",
@@ -615,13 +621,15 @@ def plot_slips(env: gym.Env, state: int, columns: Sequence[int] | None = None,
             fall = reward <= -100
             falls += p * fall
             color = OKABE_ITO[5] if fall else OKABE_ITO[0]
+            width = 4.2 if direction == arrows_of[a] else 2.2  # the intended way is thick
             ax.annotate("", xy=(col + 0.85 * dx, row - 0.85 * dy), xytext=(col + 0.2 * dx, row - 0.2 * dy),
-                        arrowprops={"arrowstyle": "-|>", "color": color, "lw": 2.2 + 2 * (direction == arrows_of[a]),
+                        arrowprops={"arrowstyle": "-|>", "color": color, "lw": width,
                                     "ls": "--" if fall else "-"})
             ax.text(col + 0.62 * dx + 0.28 * dy, row - 0.62 * dy + 0.28 * dx, f"{p:.2g}\n{reward:g}",
                     ha="center", va="center", fontsize=8, color=color)
         ax.set_title(f"{_action_name(env, a)}: falls with probability {falls:.2g}", fontsize=10)
-    fig.suptitle(f"from cell {state}: each move goes its own way (thick) or slips to either side", fontsize=11)
+    fig.suptitle(f"from cell {state}: each move goes its own way (thick) or slips to either side",
+                 fontsize=11)
     return fig
 
 
@@ -635,7 +643,7 @@ def _outcomes(model, state, action, arrows_of, shape):
     roles = cell_roles(model)
     n = len(arrows_of)
     row, col = divmod(state, shape[1])
-    left = [i for i in np.flatnonzero(model.prob[state, action] > 0)]
+    left = list(np.flatnonzero(model.prob[state, action] > 0))
     found, pending = [], []
     for d in ((action - 1) % n, action, (action + 1) % n):
         dx, dy = arrows_of[d]
@@ -659,7 +667,8 @@ def plot_run_means(ax: Axes, run_means: Sequence[float], ci95: tuple[float, floa
     """Each run's mean greedy return as a dot, the 95 % interval of the mean as a bar, and reference lines."""
     run_means = np.asarray(run_means, dtype=float)
     spread = np.linspace(-0.25, 0.25, len(run_means)) if len(run_means) > 1 else np.zeros(1)
-    ax.plot(spread, run_means, "o", color=OKABE_ITO[0], alpha=0.8, label=f"each run's mean ({len(run_means)} runs)")
+    ax.plot(spread, run_means, "o", color=OKABE_ITO[0], alpha=0.8,
+            label=f"each run's mean ({len(run_means)} runs)")
     low, high = ci95
     ax.errorbar([0.5], [(low + high) / 2], yerr=[[(high - low) / 2]], fmt="s", color=OKABE_ITO[1], capsize=8,
                 lw=2, label="mean of all, with its 95 % interval")
@@ -678,7 +687,8 @@ def plot_start_sweep(ax: Axes, starts: Sequence[float], scores: Sequence[float],
     ax.plot(starts, scores, "o-", color=OKABE_ITO[0], label="greedy evaluation after training")
     if line is not None:
         ax.axvline(line, color=OKABE_ITO[5], ls="--", lw=1.6, label=line_label or f"{line:g}")
-    ax.set(xlabel="initial Q, the value every cell of the table starts at", ylabel="greedy return per episode",
+    ax.set(xlabel="initial Q, the value every cell of the table starts at",
+           ylabel="greedy return per episode",
            title="a greedy learner (epsilon 0): where the table starts decides whether it explores")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)

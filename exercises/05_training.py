@@ -17,7 +17,7 @@ if "google.colab" in sys.modules:
 # %% [markdown]
 # # Exercise 5 — The update rule and the training loop
 #
-# ## 4a. `q_learning_update`
+# ## 5a. `q_learning_update`
 #
 # $$Q(s, a) \leftarrow Q(s, a) + \alpha\,\big(\underbrace{r + \gamma \max_{a'} Q(s', a')}_{\text{target}} - Q(s, a)\big)$$
 #
@@ -44,9 +44,9 @@ check_q_learning_update(q_learning_update)
 
 
 # %% [markdown]
-# ## 4b. The training loop
+# ## 5b. The training loop
 #
-# Write `train(env, config, rng)` and return the Q-table. For each of
+# Write the box of chapter 5 as `train(env, config, rng)`, and return the Q-table. For each of
 # `config.n_training_episodes` episodes:
 #
 # 1. `epsilon = decay_epsilon(episode, config.min_epsilon, config.max_epsilon, config.decay_rate)`;
@@ -84,3 +84,30 @@ check_train(train, config)
 # NBVAL_CHECK_OUTPUT
 Qtable = train(make_env("CliffWalking-v1"), config, np.random.default_rng(config.seed))
 print("greedy action at the start:", int(np.argmax(Qtable[36])), "(0 = up)")
+
+# %% [markdown]
+# ## Why? A question to think about
+#
+# **Take $\alpha = 1$. What does one update do? Why is that harmless on the cliff, but not on
+# the slippery cliff?**
+#
+# <details><summary>A model answer</summary>
+#
+# With $\alpha = 1$ the value jumps to the target: $Q(s, a) \leftarrow r + \gamma \max_{a'}
+# Q(s', a')$. Nothing of the old value is kept.
+#
+# On the plain cliff a move has one outcome. Its target depends only on the next state's
+# values, so once those settle, every target of $(s, a)$ is the same number. The table then
+# settles too: 1,000 episodes with `learning_rate=1.0` end exactly on $Q^*$ in every cell the
+# agent can stand on, and the greedy policy scores −13.
+#
+# On the slippery cliff a move has three outcomes, a third each. Each update overwrites the
+# value with the latest sample, so it jumps from outcome to outcome instead of averaging
+# them. With the slippery cliff's settings of chapter 8 (`WORLDS["CliffWalking, slippery"]`)
+# and `learning_rate=1.0`, the greedy policy is worth about −304 per episode (`greedy_return`),
+# against about −67 with the tuned 0.1 and −64.7 for $Q^*$'s own greedy policy.
+#
+# A step size below 1 keeps part of the old value. That is an average over many samples,
+# which is what a world with chance in it needs.
+#
+# </details>

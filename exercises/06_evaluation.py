@@ -53,3 +53,22 @@ mean_reward, std_reward = evaluate_agent(env, config.max_steps, config.n_eval_ep
                                          config.eval_seed)
 assert mean_reward == -13.0, mean_reward
 print(f"mean_reward={mean_reward:.1f} ± {std_reward:.1f}")
+
+# %% [markdown]
+# ## Why? A question to think about
+#
+# **On the cliff your evaluation says `mean_reward=-13.0 ± 0.0` over 100 episodes. What does
+# that 0 not tell you?**
+#
+# <details><summary>A model answer</summary>
+#
+# The spread is taken over the episodes of *one* greedy policy. On the deterministic cliff a
+# greedy policy plays the same episode every time, so the 100 episodes are copies: the spread
+# is 0 for any table, good or bad.
+#
+# It says nothing about how much the result depends on training. Train 200 episodes with
+# `Config(n_training_episodes=200, seed=s)` for the seeds 0 to 7: three tables score −13 and
+# five loop at −99, each of them with a spread of 0. To judge a setting, train several runs
+# and look at the spread *between* them, as chapters 8 and 9 do.
+#
+# </details>

@@ -204,8 +204,8 @@ plot_schedule_and_returns(result, window=50)
 plt.show()
 
 # %% [markdown]
-# The start's row after every tenth episode, against the exact values $Q^*(36, \cdot)$ (dashed;
-# the next section computes them):
+# Below is the start's row after every tenth episode, against the exact values
+# $Q^*(36, \cdot)$. The next section computes those.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -258,20 +258,19 @@ print("same seed, same table:", np.array_equal(result.Qtable, again.Qtable))
 # The same Q-learning steps, with bookkeeping around them.
 #
 # - **The step cap** is a `TimeLimit` wrapper, which ends a long episode as `truncated`.
-# - **The next action** is chosen inside the step loop, because SARSA (chapter 7) needs it
-#   before its update. It is chosen after the last step too, and never used. So from episode 2
-#   on, your loop and `train` draw different random numbers, and learn different tables.
-# - **Records:** every episode's reward, length and epsilon, every TD error, a progress bar,
-#   and Ctrl-C keeps what was learned.
+# - **The next action** is chosen in the step loop, as SARSA (chapter 7) needs. After the last
+#   step it is never used, so from episode 2 on your loop and `train` draw different random
+#   numbers, and learn different tables.
+# - **Records:** each episode's reward, length and epsilon, and every TD error.
 #
 # </details>
 #
 # ## The exact answer: the Bellman optimality equation
 #
 # > **Theory: the [Bellman optimality equation](glossary.ipynb#bellman-optimality)** (Sutton &
-# > Barto, 2018, §3.6, eq. 3.20; value iteration §4.4)
+# > Barto, 2018, §3.6, eq. 3.20; value iteration §4.4).
 # >
-# > The [best values](glossary.ipynb#optimal-values) $Q^*$ satisfy, for every $s$ and $a$,
+# > The [best values](glossary.ipynb#optimal-values) $Q^*$ satisfy it for every $s$ and $a$.
 # >
 # > $$Q^*(s, a) = \sum_{s'} p(s' \mid s, a)\,\big[r(s, a, s') + \gamma \max_{a'} Q^*(s', a')\big].$$
 # >
@@ -315,7 +314,7 @@ fig.colorbar(image, ax=axes, label="error of the value, |V_k(s) - V*(s)|")
 plt.show()
 
 # %% [markdown]
-# The zeros spread back from the goal. The start, 13 steps away, is exact after 13 sweeps.
+# The start, 13 steps from the goal, is exact after 13 sweeps.
 #
 # On this deterministic cliff one sample is the whole sum. So a Q-learning target built from
 # $Q^*$ gives $Q^*$ back:
@@ -341,8 +340,7 @@ print(f"Q*(36, up) = {Q_star[36, 0]:.4f}; one Q-learning target from Q*: "
 # 2. Train 300 episodes and print `Qtable[36, 0]`: −9.24. Predict: will `learning_rate=0.1` be
 #    nearer to −9.73? Look for about −6.6: a smaller step moves less. After 1,000 episodes, look
 #    for −9.73 with both.
-# 3. Print `value_iteration(env, 1.0)[1][36]`. Look for −13: without a discount, the value is
-#    the plain sum of 13 rewards.
+# 3. Print `value_iteration(env, 1.0)[1][36]`. Look for −13, the plain sum of 13 rewards.
 #
 # ## Check yourself
 
@@ -417,7 +415,7 @@ quiz("05_training")
 #
 # **(a) The episode ends there: no reward can follow.** A terminal state has no future; every other state has one.
 #
-# - Not (b): True here, but the rule must not rely on it: the lesson's nonsense row was ignored.
+# - Not (b): True here, but the rule must not rely on it.
 # - Not (c): A wall bump does that, and the agent still has a future.
 # - Not (d): That is truncation: the target still bootstraps.
 #
@@ -432,7 +430,7 @@ quiz("05_training")
 #
 # <details><summary>Answer</summary>
 #
-# **(a) The model: every p(s' | s, a) and reward.** It sums over every outcome. Q-learning needs only the steps it takes.
+# **(a) The model: every p(s' | s, a) and reward.** It sums over every outcome; Q-learning only samples.
 #
 # - Not (b): It plays no episode: it sweeps the model.
 # - Not (c): Every state and action is in its sum: nothing needs exploring.

@@ -212,6 +212,7 @@ for name, table in [("after 30 episodes", early), ("after 2,000 episodes", resul
     print(f"{name}: {len(recording.frames)} frames. {recording.note or 'The episode ended at the goal.'}")
 
 # %%
+# Figure: An animated GIF of the greedy path after 2,000 episodes: up from the start, along the cliff edge and down into the goal.
 Path("runs").mkdir(exist_ok=True)
 gif_path = save_gif(recording.frames, "runs/greedy_path.gif", fps=4)
 display(Image(filename=str(gif_path)))

@@ -105,13 +105,16 @@ from qlearn_helpers.course.plots import (
 #
 # ## The book's experiment
 #
-# Epsilon stays at 0.1, $\alpha = 0.5$, $\gamma = 1$, 500 episodes. `train_many` runs 200
-# independent agents at once, a few seconds per method.
+# Epsilon stays at 0.1, $\alpha = 0.5$, $\gamma = 1$, 500 episodes. No discount is needed:
+# every episode ends at the goal, so its return is finite (chapter 4). The cap of 10,000 steps
+# is far above the longest episode. `train_many` runs 200 independent agents at once, a few
+# seconds per method.
 
 # %%
 # NBVAL_CHECK_OUTPUT
 print(BOOK_CLIFF)
 results = compare_algorithms("CliffWalking-v1", BOOK_CLIFF, n_runs=200, seed=0)
+print("longest episode of any run:", max(int(r.episode_lengths.max()) for r in results.values()), "steps")
 
 # %% [markdown]
 # First, one transition in SARSA's first run: from 25 right to 26, above the cliff. The random
@@ -287,7 +290,7 @@ for alg, scores in interim.items():
 # %% [markdown]
 # ## Is the table right? The exact oracle
 #
-# Value iteration (chapter 5) gives the exact $Q^*$, here at the article's $\gamma = 0.95$:
+# Value iteration (chapter 5) gives the exact $Q^*$, here at the article's $\gamma = 0.95$.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -297,7 +300,7 @@ print(f"V*(start) = {V_star[36]:.4f}, the discounted value of 13 steps at -1")
 
 # %% [markdown]
 # > **Theory: when tabular Q-learning [converges](glossary.ipynb#convergence)** (Sutton & Barto,
-# > 2018, §6.5 and eq. 2.7 in §2.5; Watkins and Dayan, 1992)
+# > 2018, §6.5 and eq. 2.7 in §2.5; Watkins and Dayan, 1992).
 # >
 # > Q-learning's table converges to $Q^*$ (with probability 1) if every state-action pair keeps
 # > being updated, and each pair's step sizes satisfy
@@ -306,8 +309,8 @@ print(f"V*(start) = {V_star[36]:.4f}, the discounted value of 13 steps at -1")
 # > $\varepsilon = 1/t$: [*GLIE*](glossary.ipynb#glie) (Singh et al., 2000). Shrinking steps
 # > average out the targets' noise.
 #
-# Our epsilon stays above 0.05, so every pair keeps being tried. But $\alpha$ stays at 0.7. One
-# run per world, 1,600 episodes of up to 200 steps, against $Q^*$:
+# Our epsilon stays above 0.05, so every pair keeps being tried. But $\alpha$ stays at 0.7. We
+# train one run per world for 1,600 episodes of up to 200 steps, and compare it with $Q^*$.
 
 # %%
 # NBVAL_CHECK_OUTPUT

@@ -46,7 +46,7 @@ from qlearn_helpers.worlds import WORLDS
 # ## Four more worlds
 #
 # Any world with a `Discrete` set of states and of actions has a Q-table, and the helpers work
-# on it. This chapter's worlds, as Gymnasium draws them:
+# on it. Here are this chapter's worlds, as Gymnasium draws them.
 
 # %%
 # Figure: Three worlds side by side as Gymnasium draws them: the 4 by 12 cliff with its start and goal, the 4 by 4 frozen lake with four holes, and Taxi's 5 by 5 map with four coloured stops.
@@ -74,7 +74,7 @@ plt.show()
 # A move never slips backwards. So above the cliff every move but *up* can fall.
 #
 # Each world has hand-tuned hyperparameters in `WORLDS`, which chapter 9 reads too. The
-# slippery worlds take a smaller step size, so that one slip does not undo many steps:
+# slippery worlds take a smaller step size, so that one slip does not undo many steps.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -114,8 +114,9 @@ for decay in (lake.config.decay_rate, 0.005):
 # Here the same policy can win or lose by luck. So we train **10 runs** per world and play
 # **500 greedy episodes** with each table. We report the mean, and a 95 %
 # [confidence interval](glossary.ipynb#confidence-interval) built from the 10 run means, the
-# independent units. With 10 runs, use 2.26 standard errors each side (Student's $t$). The
-# normal 1.96 is 13 % too narrow.
+# independent units. Their *standard error* is their standard deviation divided by
+# $\sqrt{10}$. With 10 runs, the interval spans 2.26 standard errors each side (Student's $t$).
+# The normal 1.96 is 13 % too narrow.
 #
 # Two exact answers sit beside it, within the same step cap:
 #

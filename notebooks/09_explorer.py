@@ -24,18 +24,16 @@ if "google.colab" in sys.modules:
 # - See how the table's starting value decides whether a greedy learner explores at all.
 
 # %% [markdown]
-# [← Chapter 8 — Beyond CliffWalking](08_beyond_cliffwalking.ipynb)
-#
 # ## What you see
 #
 # Each change of a control trains a few agents from scratch, each with its own
 # [seed](glossary.ipynb#seed), and redraws the picture:
 #
-# - **left**: each training episode's reward, smoothed: the mean over the runs (line) and their
-#   middle half (band);
-# - **right**: the Q-table averaged over the runs. On a grid, colour is a cell's best value and
-#   the arrow its greedy action. Taxi's states are not grid cells, so there you see the table;
-# - **above** (in the live explorer): the [greedy evaluation](glossary.ipynb#evaluation), 100
+# - **Left:** each training episode's reward, smoothed. The line is the mean over the runs, the
+#   band their middle half.
+# - **Right:** the Q-table averaged over the runs. On a grid, colour is a cell's best value and
+#   the arrow its greedy action. Taxi's states are not grid cells, so there you see the table.
+# - **Above,** in the live explorer: the [greedy evaluation](glossary.ipynb#evaluation), 100
 #   episodes per run, with a 95 % [confidence interval](glossary.ipynb#confidence-interval).
 #
 # Choosing a world loads its tuned settings from chapter 8's `WORLDS`. The first picture is

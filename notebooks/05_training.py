@@ -199,7 +199,7 @@ print("epsilon at the end:", round(result.epsilons[-1], 3))
 # Epsilon ends near 0.6: most steps are still random.
 
 # %%
-# Figure: Three panels over 1,000 episodes: epsilon falling from 1 to about 0.6; the reward per episode rising from about -1,000 towards -400; the length per episode falling from 99 steps.
+# Figure: Three panels over 1,000 episodes: epsilon falling from 1 to about 0.6; the reward per episode rising from about -1,100 to about -450; the length per episode falling from 99 steps towards 60.
 plot_schedule_and_returns(result, window=50)
 plt.show()
 

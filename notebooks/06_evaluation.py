@@ -92,8 +92,8 @@ plt.show()
 # %% [markdown]
 # - **Orange, what was learned.** The greedy path first reaches the goal at 175 episodes. At
 #   250 it loops again (−99), and from 275 on it is −13. Learning is not a smooth climb.
-# - **Blue, what was earned.** The training reward pays for the random moves. It climbs as
-#   slowly as epsilon falls.
+# - **Blue, what was earned.** The training reward pays for the random moves. It climbs
+#   slowly, as epsilon falls.
 #
 # ## Training curves
 #
@@ -127,7 +127,7 @@ print(f"epsilon in the last episode: {result.epsilons[-1]:.2f}")
 # The article averaged the signed $\delta$. From zeros on this cliff that is the same curve
 # upside down: values only come down from an optimistic start, so no error is positive.
 #
-# That is luck. Start at −20, below the true values, and a quarter of the errors are positive;
+# That is luck. Start at −20, below every cell's true value, and a quarter of the errors are positive;
 # only the falls (0.2 %) are negative. On the slippery cliff both signs are common, and a
 # signed average lets them cancel.
 #

@@ -21,7 +21,7 @@ if "google.colab" in sys.modules:
 # - Train the same helpers on a slippery cliff, on FrozenLake (slippery and not) and on Taxi.
 # - See what a slippery move does, and why the best policy keeps off the edge.
 # - Evaluate stochastic worlds properly: many seeds, many episodes, a confidence interval.
-# - Compare with each world's `reward_threshold` and with the exact answers of value iteration.
+# - Compare with each world's `reward_threshold` and with the exact answers from its model.
 # - Sweep the step size and the exploration rate, and score the sweep by greedy evaluation.
 
 # %%

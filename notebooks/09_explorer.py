@@ -98,15 +98,15 @@ plt.show()
 # Why −20? Every step pays $r = -1$, and paying −1 for ever is worth
 # $r / (1 - \gamma) = -20$ at $\gamma = 0.95$. Bump into a wall, and the target is
 # $-1 + 0.95\,Q_0$. That is below $Q_0$ only when $Q_0 > -20$. Then a tried move drops below the
-# untried ones, and the learner tries another: the start explores for it. From $-20$ down, a
+# untried ones, and the learner tries another: the start does the exploring. From $-20$ down, a
 # tried move rises above the untried ones, and the learner repeats it forever. Chapter 3
 # teaches this in full.
 #
-# Between −20 and the true values the learner finds *a* path. Once it has one, the untried
+# Between −20 and about −10 the learner finds *a* path. Once it has one, the untried
 # moves still at $Q_0$ look worse than that path, so it never tries them.
 #
 # On the lake, 0 finds nothing: every value stays 0, and the tie goes to *left*, into the
-# wall. A start of 1 is **optimistic** there: above every true value (Sutton & Barto, 2018,
+# wall. A start of 1 is **optimistic** there: no true value is higher (Sutton & Barto, 2018,
 # §2.6).
 #
 # ### 2. Safe or short

@@ -26,6 +26,7 @@ MISTAKES = {
                    "check_initialize_q_table"),
     "03_epsilon_greedy": ("math.exp(-decay_rate * episode)", "max(0.0, 1 - decay_rate * episode)",
                           "check_decay_epsilon"),
+    "04_values": ("reward if terminated else", "reward if False else", "check_td0_prediction"),
     "05_training": ("            state = new_state\n", "", "check_train"),
     "06_evaluation": ("            if terminated or truncated:\n                break\n", "",
                       "check_evaluate_agent"),

@@ -33,6 +33,7 @@ POINTS = {
     "check_initialize_q_table": 1,
     "check_epsilon_greedy": 2,
     "check_decay_epsilon": 1,
+    "check_td0_prediction": 3,
     "check_q_learning_update": 2,
     "check_train": 3,
     "check_evaluate_agent": 2,

@@ -18,7 +18,8 @@ from .checks import (
     check_sarsa_update,
     check_train,
 )
+from .prediction import check_td0_prediction
 
 __all__ = ["ExerciseError", "check_initialize_q_table", "check_epsilon_greedy", "check_decay_epsilon",
            "check_q_learning_update", "check_sarsa_update", "check_double_q_learning_update",
-           "check_evaluate_agent", "check_train", "check_capstone", "log_capstone"]
+           "check_evaluate_agent", "check_train", "check_capstone", "log_capstone", "check_td0_prediction"]

@@ -18,27 +18,50 @@ if "google.colab" in sys.modules:
 # # Chapter 1 — The CliffWalking environment
 #
 # **In this chapter you will**
-# - Make Gymnasium's `CliffWalking-v1` world and read its observation and action spaces.
-# - Turn a state number into a grid position and back.
-# - See what each step pays: -1 for a move, -100 for the cliff, and -1 for the step into the goal.
+# - See what reinforcement learning is: an agent acts, a world answers, and the agent wants reward.
+# - Make Gymnasium's `CliffWalking-v1` world and read its states and actions.
+# - Turn a state number into a grid position, and see what each step pays.
 # - Tell `terminated` from `truncated`, and see why we cap episodes with `max_steps`.
-# - Draw the world as a picture (`rgb_array`) and as text (`ansi`).
+# - Draw the world as a picture and as text.
 #
 # Terms with a link on their first use are defined in the [glossary](glossary.ipynb).
 #
-# Training a real robot is slow, costly and cannot be undone; a simulated world lets us try
-# an idea in seconds. Gymnasium gives every such world the same small API — `reset` and
-# `step` — so the code we write here works on many of them.
+# ## Learning by trial and error
+#
+# [*Reinforcement learning*](glossary.ipynb#reinforcement-learning) (RL) is learning by trial
+# and error. An [*agent*](glossary.ipynb#agent), the learner, acts in a world. The world is
+# called the [*environment*](glossary.ipynb#environment). After each action it answers with
+# the agent's new situation and a number, the [*reward*](glossary.ipynb#reward). The agent wants
+# as much reward as it can collect. Nobody tells it the right move: it has to find out.
+#
+# Training a real robot is slow and costly, and a fall cannot be undone. A simulated world lets
+# us try an idea in seconds. Gymnasium gives every such world the same two calls: `reset`
+# starts a walk, and `step` makes one move. The picture shows the loop they form. Its numbers
+# are one real step, *up* from the start, printed further down.
 
 # %%
+# Figure: The agent-environment loop: the agent sends action 0 (up), the world answers with state 24 and reward -1.
 import matplotlib.pyplot as plt
+import numpy as np
+from gymnasium.wrappers import TimeLimit
 
 from qlearn_helpers import make_env, transition_table
+from qlearn_helpers.course.diagrams import (
+    BEST_ROUTE,
+    agent_environment_loop,
+    cliff_grid,
+    episode_timelines,
+    step_kinds,
+)
+from qlearn_helpers.course.plots import plot_running_totals
+
+agent_environment_loop()
+plt.show()
 
 # %% [markdown]
-# `make_env` is `gym.make` with clearer errors (the article this course grew from, a W&B
-# tutorial, used `CliffWalking-v0`; today it is `CliffWalking-v1`). Asking for `render_mode="rgb_array"` lets us take pictures of the
-# world later.
+# `make_env` is Gymnasium's `gym.make` with clearer errors. The article this course grew from,
+# a W&B tutorial, used `CliffWalking-v0`. Today the world is `CliffWalking-v1`. With
+# `render_mode="rgb_array"` we can take pictures of it later.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -49,9 +72,14 @@ print("actions:     ", env.action_space)
 # %% [markdown]
 # ## States: one number per grid cell
 #
-# The world is a grid of 4 rows and 12 columns. A [*state*](glossary.ipynb#state) is the cell's number,
-# `state = row * 12 + col`, so the start in the bottom-left corner, row 3 and column 0,
-# is state 36, and the goal in the bottom-right corner is state 47.
+# The world is a grid of 4 rows and 12 columns. A [*state*](glossary.ipynb#state) says where
+# the agent is: the cell's number, `row * 12 + col`. The start, row 3 and column 0, is state
+# 36. The goal, row 3 and column 11, is state 47. Between them lies the cliff.
+
+# %%
+# Figure: The 4 x 12 grid with the state number in every cell, the start S (36), the goal G (47) and the hatched cliff (37 to 46).
+cliff_grid()
+plt.show()
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -69,32 +97,10 @@ def to_position(state):
 print("start:", to_state(3, 0), " goal:", to_state(3, 11), " state 25 is at", to_position(25))
 
 # %% [markdown]
-# Of the 48 cells, the [*agent*](glossary.ipynb#agent) (the learner that moves through the
-# world) can only ever *stand* on 37: the 36 cells of the top three rows
-# and the start. The ten cliff cells send it straight back to the start, and reaching the goal
-# ends the episode. We can check that by following every move from the start through the
-# [*environment*](glossary.ipynb#environment)'s own [*model*](glossary.ipynb#model) of itself, `env.unwrapped.P` (read into arrays by `transition_table`).
-
-# %%
-# NBVAL_CHECK_OUTPUT
-model = transition_table(env)
-standing, frontier = {36}, [36]
-while frontier:
-    state = frontier.pop()
-    for action in range(4):
-        if not model.terminated[state, action, 0]:
-            nxt = int(model.next_state[state, action, 0])
-            if nxt not in standing:
-                standing.add(nxt)
-                frontier.append(nxt)
-print(len(standing), "cells the agent can stand on")
-
-# %% [markdown]
 # ## Actions
 #
-# Four moves, numbered clockwise from up: the [*actions*](glossary.ipynb#action). Moving into a
-# wall leaves the agent where it is, and still costs the step (the `reset` and `step` cell below shows
-# it: *left* from the start, against the left wall, stays on 36).
+# The agent has four moves, its [*actions*](glossary.ipynb#action). They are numbered
+# clockwise from up.
 
 # %%
 ACTIONS = {0: "up", 1: "right", 2: "down", 3: "left"}
@@ -105,13 +111,17 @@ ACTIONS
 #
 # An [*episode*](glossary.ipynb#episode) is one walk from the start until it ends. `reset`
 # puts the agent on the start and returns `(state, info)`. `step(action)` returns five things:
-# the new state, the [*reward*](glossary.ipynb#reward), `terminated`, `truncated` and an `info` dict.
+# the new state, the reward, `terminated`, `truncated` and `info`.
 #
-# - [**terminated**](glossary.ipynb#terminated) — the episode ended *inside the world's rules*:
-#   the agent reached the goal. There is no future after it, which matters for the update rule
-#   in chapter 5.
-# - [**truncated**](glossary.ipynb#truncated) — the episode was cut short from *outside*, by a
-#   time limit. The world itself would have gone on, and chapter 5 learns from it that way.
+# - [**terminated**](glossary.ipynb#terminated): the world's own rules ended the episode. Here
+#   only the goal does that. Nothing comes after it.
+# - [**truncated**](glossary.ipynb#truncated): something outside the world cut the episode
+#   short, such as a time limit. The world itself would have gone on.
+# - `info` holds extras. Here `prob` is the chance of that outcome. It is always 1, because
+#   every move on this cliff has one sure result.
+#
+# A move into a wall leaves the agent in place. It still costs -1: *left* from the start stays
+# on 36.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -124,9 +134,9 @@ print("right ->", env.step(1))
 # %% [markdown]
 # ## Rewards
 #
-# Every step costs **-1**, so shorter paths are better. Stepping into the cliff costs **-100**
-# and sends the agent back to the start — the episode does *not* end there. Let's walk right
-# from the start, straight into the cliff:
+# Every step costs **-1**, so shorter walks are better. A step into the cliff costs **-100**
+# and puts the agent back on the start. The episode does *not* end there. Here is one step
+# right from the start, straight into the cliff:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -134,10 +144,20 @@ env.reset(seed=0)
 print("into the cliff ->", env.step(1))
 
 # %% [markdown]
-# The fastest safe route goes up, eleven times right, then down into the goal. The goal gives
-# no prize: the step into it costs -1 like any other. So the route's 13 steps add up to
-# **-13**, the best [*return*](glossary.ipynb#return) (total reward) an episode can have. That
-# is the number our agent should reach in chapter 6.
+# So there are four kinds of step. The goal gives no prize: the step into it costs -1 like any
+# other. It only ends the episode.
+
+# %%
+# Figure: Four kinds of step on the cliff: a move costs -1, a bump into the wall costs -1 and stays, a fall costs -100 and returns to the start, the goal costs -1 and ends the episode.
+step_kinds()
+plt.show()
+
+# %% [markdown]
+# ## The best route and its return
+#
+# The fastest safe route goes up, eleven times right, then down into the goal. The sum of an
+# episode's rewards is its [*return*](glossary.ipynb#return). The route's 13 steps give a
+# return of **-13**, the best any episode can have. Our agent should reach it in chapter 6.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -150,26 +170,79 @@ for action in route:
 print(f"last step: into state {state}, reward {reward}, terminated={terminated}")
 print(f"{len(route)} steps, total reward {total}")
 
+# %%
+# Figure: The 13-step route on the grid, up from S, right along row 2 and down into G, with the running total -1 to -13 in each cell it reaches.
+cliff_grid(path=BEST_ROUTE, title="The best route: 13 steps, return -13 (running total in blue)")
+plt.show()
+
+# %% [markdown]
+# An agent that knows nothing does far worse. Here one takes 99 random actions, drawn from a
+# seeded random generator `rng` so that the run repeats:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+rng = np.random.default_rng(0)
+env.reset(seed=0)
+random_rewards = []
+for step in range(99):
+    state, reward, terminated, truncated, info = env.step(int(rng.integers(4)))
+    random_rewards.append(reward)
+    if terminated:
+        break
+print(f"{len(random_rewards)} random steps: return {sum(random_rewards)}, "
+      f"{random_rewards.count(-100)} falls, goal reached: {terminated}")
+
+# %%
+# Figure: The sum of rewards so far against the step: the best route ends at -13 after 13 steps, a random walker falls to about -2,000 in 99 steps.
+fig, ax = plt.subplots(figsize=(8, 3.5), layout="constrained")
+plot_running_totals(ax, {"best route": [-1] * 13, "random actions": random_rewards})
+plt.show()
+
+# %% [markdown]
+# Learning means getting from the lower line to the upper one. The rest of the course is how.
+
 # %% [markdown]
 # ## No time limit: why we need `max_steps`
 #
-# Many Gymnasium worlds come wrapped in a time limit; CliffWalking does not (its spec has no
-# `max_episode_steps`). An agent that wanders, or a policy that walks into a wall forever,
-# would never finish an episode. That is why training and evaluation cap every episode at
-# `max_steps` (99 in the article). In training the cap is a time limit wrapped around the
-# world, so the step it cuts reports `truncated=True` (chapter 5 shows it).
+# Many Gymnasium worlds come with a time limit. CliffWalking has none: its spec has no
+# `max_episode_steps`. An agent that keeps walking into a wall would never finish an episode.
+# So we cap every episode at `max_steps` steps (99 in the article).
 
 # %%
 # NBVAL_CHECK_OUTPUT
 print("built-in step limit:", env.spec.max_episode_steps)
 
 # %% [markdown]
+# There are two ways to cap it, and they set different flags. Your own loop,
+# `for step in range(max_steps)`, just stops: the world sets neither flag. A time limit
+# wrapped around the world says `truncated=True` on the step it cuts. Training uses the second
+# way (chapter 5). Here both stop a walk up the left column after 5 steps:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+env.reset(seed=0)
+for step in range(5):
+    state, reward, terminated, truncated, info = env.step(0)
+print(f"own loop, step 5:   state {state}, terminated={terminated}, truncated={truncated}")
+limited = TimeLimit(make_env("CliffWalking-v1"), max_episode_steps=5)
+limited.reset(seed=0)
+for step in range(5):
+    state, reward, terminated, truncated, info = limited.step(0)
+print(f"time limit, step 5: state {state}, terminated={terminated}, truncated={truncated}")
+
+# %%
+# Figure: Two episodes as bars of steps: the best route is terminated at step 13 by the goal, a wandering episode is truncated at step 99 by the cap.
+episode_timelines()
+plt.show()
+
+# %% [markdown]
 # ## Looking at the world
 #
-# With `render_mode="rgb_array"`, `render()` returns a picture as an array of pixels; with
+# With `render_mode="rgb_array"`, `render()` returns a picture as an array of pixels. With
 # `"ansi"` it returns text: `x` is the agent, `C` the cliff, `T` the goal.
 
 # %%
+# Figure: Gymnasium's own drawing of CliffWalking after reset: the agent on the start at the bottom left, the cliff, and the goal flag.
 env.reset(seed=0)
 frame = env.render()
 print("frame shape:", frame.shape)
@@ -186,25 +259,51 @@ text_env.reset(seed=0)
 print(text_env.render())
 
 # %% [markdown]
+# <details><summary>Going deeper: the 37 cells the agent can stand on</summary>
+#
+# The agent can stand on only 37 of the 48 cells: the 36 cells of the top three rows, and the
+# start. A step into the cliff sends it straight back, and the goal ends the episode. The
+# world's [*model*](glossary.ipynb#model), `env.unwrapped.P`, lists the result of every move.
+# `transition_table` reads it into arrays. Following every move from the start finds the 37:
+#
+# </details>
+
+# %%
+# NBVAL_CHECK_OUTPUT
+model = transition_table(env)
+standing, frontier = {36}, [36]
+while frontier:
+    state = frontier.pop()
+    for action in range(4):
+        if not model.terminated[state, action, 0]:
+            nxt = int(model.next_state[state, action, 0])
+            if nxt not in standing:
+                standing.add(nxt)
+                frontier.append(nxt)
+print(len(standing), "cells the agent can stand on")
+
+# %% [markdown]
 # ## Recap
 #
-# - 48 states numbered `row * 12 + col`; the agent stands on 37 of them; start 36, goal 47.
-# - 4 actions: 0 up, 1 right, 2 down, 3 left.
-# - -1 per step (the step into the goal too), -100 and back to the start for the cliff; the best
-#   episode scores -13.
-# - `terminated` means the world ended the episode (goal); `truncated` means a time limit cut it.
-# - CliffWalking has no time limit of its own, so we bring one: `max_steps`.
+# - An agent acts; the environment answers with a state and a reward. The agent wants reward.
+# - 48 states numbered `row * 12 + col`; start 36, goal 47. Four actions: 0 up, 1 right, 2 down,
+#   3 left.
+# - -1 a step (into the goal too); -100 and back to the start for the cliff. The best return is
+#   -13.
+# - `terminated`: the world ended the episode (the goal). `truncated`: a time limit cut it.
+# - CliffWalking has no time limit, so we bring one: `max_steps`.
 #
 # ## Try this
 #
-# 1. Walk right along the top row: `env.reset(seed=0)`, then `env.step(0)` three times (up to
-#    the top row, state 0) and `env.step(1)` a few times. Look for the state number growing by 1
-#    per step right, and for the wall: one more `env.step(0)` from the top row leaves the state
-#    as it is, at a cost of -1.
-# 2. From the start, step right into the cliff twice in a row. Look for -100 each time and the
-#    state staying 36: the episode never ends there.
-# 3. Make the slippery cliff, `make_env("CliffWalkingSlippery-v1")`, and repeat one move from the
-#    same state after `reset(seed=...)` with different seeds. Look for different next states.
+# 1. Predict first: from the start, what do three `env.step(1)` in a row pay, and where do they
+#    leave the agent? Then run it after `env.reset(seed=0)`. Look for -100 three times, and the
+#    state staying 36.
+# 2. Walk along the top row: `env.step(0)` three times (up to state 0), then `env.step(1)` a
+#    few times. Look for the state growing by 1 per step right. One more `env.step(0)` from the
+#    top row: look for the state staying put, at a cost of -1.
+# 3. Make the slippery cliff, `make_env("CliffWalkingSlippery-v1")`. Repeat one move from the
+#    start after `reset(seed=...)` with different seeds. Look for different next states, and
+#    for `prob` below 1 in `info`.
 #
 # ## Check yourself
 #
@@ -223,59 +322,84 @@ quiz("01_environment")
 #
 # - (a) Row 1, column 2.
 # - (b) Row 2, column 5.
-# - (c) Row 2, column 1.
+# - (c) Row 1, column 1, counting rows from the bottom.
+# - (d) Row 2, column 1.
 #
 # <details><summary>Answer</summary>
 #
-# **(c) Row 2, column 1.** 25 = 2 * 12 + 1, and state = row * 12 + col.
+# **(d) Row 2, column 1.** State = row * 12 + col, and 25 = 2 * 12 + 1. The row is 25 // 12, the column 25 % 12.
 #
-# - Not (a): That swaps row and column: row 1, column 2 is state 1 * 12 + 2 = 14.
-# - Not (b): 25 divided by 12 is 2 with remainder 1, not 5: the column is the remainder.
+# - Not (a): That swaps row and column. Row 1, column 2 is state 1 * 12 + 2 = 14.
+# - Not (b): The column is the remainder of 25 / 12, which is 1, not 5.
+# - Not (c): Rows are counted from the top: row 0 is the top row, and row 3 holds the start.
 #
 # </details>
 #
-# **2. From the start the agent steps right, into the cliff. What does `step` return?**
+# **2. Predict before you run it: from the start the agent steps right, into the cliff. What does `step` return?**
 #
-# - (a) Reward -100, back on the start (state 36), `terminated=False`.
-# - (b) Reward -100 and `terminated=True`.
-# - (c) Reward -1 on state 37.
+# - (a) `r=-100, s'=36, terminated=True`.
+# - (b) `r=-101, s'=36, terminated=False`.
+# - (c) `r=-100, s'=37, terminated=False`.
+# - (d) `r=-100, s'=36, terminated=False`.
 #
 # <details><summary>Answer</summary>
 #
-# **(a) Reward -100, back on the start (state 36), `terminated=False`.** The cliff costs -100 and sends the agent back to the start; the episode goes on.
+# **(d) `r=-100, s'=36, terminated=False`.** The cliff costs -100 and puts the agent back on the start. The episode goes on.
 #
-# - Not (b): In CliffWalking-v1 the cliff does not end the episode; only the goal does.
-# - Not (c): State 37 is a cliff cell: the agent is never left standing there.
+# - Not (a): In CliffWalking-v1 the cliff does not end the episode. Only the goal does.
+# - Not (b): The -100 replaces the usual -1 for that step. It is not added to it.
+# - Not (c): State 37 is a cliff cell. The agent is sent back to 36 at once and never stands on 37.
 #
 # </details>
 #
-# **3. An episode is cut after `max_steps` steps. Which flag is set?**
+# **3. Your loop `for step in range(max_steps)` runs out of steps before the goal. Which flag did the last `step` set?**
 #
-# - (a) `terminated`: the episode is over.
-# - (b) Neither: CliffWalking has no time limit.
-# - (c) `truncated`: the limit came from outside the world's rules.
+# - (a) Both flags.
+# - (b) Neither flag.
+# - (c) `terminated`.
+# - (d) `truncated`.
 #
 # <details><summary>Answer</summary>
 #
-# **(c) `truncated`: the limit came from outside the world's rules.** The world itself would have gone on; a time limit stopped it.
+# **(b) Neither flag.** CliffWalking has no time limit of its own, so the world sets no flag. Your loop simply stops.
 #
-# - Not (a): `terminated` means the world ended the episode, here only at the goal.
-# - Not (b): It has none of its own, which is why we add `max_steps`: training wraps the world in a time limit of that many steps, and the step it cuts reports `truncated`.
+# - Not (a): Neither is set. The goal was not reached, and no time limit was wrapped around the world.
+# - Not (c): That flag means the world's rules ended the episode. Here only the goal does that.
+# - Not (d): Only a time limit wrapped around the world sets it, as the chapter's TimeLimit cell shows. A plain loop tells the world nothing.
 #
 # </details>
 #
-# **4. What does the last step of the best route, down into the goal, pay?**
+# **4. Predict: after `reset`, three `step(1)` in a row. What is the total reward, and where is the agent?**
 #
-# - (a) 0: reaching the goal is free.
-# - (b) +100, a prize for the goal.
-# - (c) -1, like every other step.
+# - (a) -102: one fall, then two moves.
+# - (b) -300, still on state 36.
+# - (c) -3, on state 39.
+# - (d) -100, and the episode is over.
 #
 # <details><summary>Answer</summary>
 #
-# **(c) -1, like every other step.** The goal gives no bonus: the step into it costs -1, so the 13-step route totals -13.
+# **(b) -300, still on state 36.** Each step right from the start falls: -100, and back to 36. The episode never ends there.
 #
-# - Not (a): The printout shows reward -1 for the step into state 47.
-# - Not (b): CliffWalking has no positive reward at all; shorter is better.
+# - Not (a): After a fall the agent is back on 36, so the next step right falls again.
+# - Not (c): That would be three safe moves right. But 37, 38 and 39 are cliff cells.
+# - Not (d): A fall does not end the episode on CliffWalking-v1. The agent can fall again and again.
+#
+# </details>
+#
+# **5. Every reward on the cliff is negative. Why would an agent want to reach the goal at all?**
+#
+# - (a) Ending the episode stops the -1s.
+# - (b) The goal pays a bonus when the episode ends.
+# - (c) It would not: the agent does best by standing still on the start.
+# - (d) The environment tells the agent where the goal is.
+#
+# <details><summary>Answer</summary>
+#
+# **(a) Ending the episode stops the -1s.** Every step costs at least -1. So the sooner the goal ends the episode, the larger the return.
+#
+# - Not (b): The step into the goal pays -1 like any other. Its only gift is that nothing comes after it.
+# - Not (c): No action stands still for free. Even a bump into a wall costs -1.
+# - Not (d): The agent only sees state numbers and rewards. It has to find the goal by trying.
 #
 # </details>
 #
@@ -285,7 +409,7 @@ quiz("01_environment")
 # ## Your turn
 #
 # This chapter has no exercise of its own. Before you go on, write down the state numbers of
-# the route above (start 36, then 24, 25, …) and check them with `to_state`. The first
+# the best route (start 36, then 24, 25, …) and check them with `to_state`. The first
 # exercise, [exercise 2 — the Q-table](../exercises/02_q_table.ipynb), comes with the next chapter.
 #
 # **Next:** [Chapter 2 — The Q-table](02_q_table.ipynb), a table that stores how good each move

@@ -18,32 +18,55 @@ if "google.colab" in sys.modules:
 # # Chapter 2 — The Q-table
 #
 # **In this chapter you will**
-# - Learn what a Q-value is and why a table can hold all of them here.
-# - Create the table with `initialize_q_table`.
-# - Read one row and pick the best action from it.
-# - Compare a learned value with the exact one, and see why it is not there yet.
-# - Draw a table over the 4 × 12 grid, and see why a fresh one has no arrows.
+# - Meet a policy, the agent's rule for choosing an action in each state.
+# - Learn what a Q-value is: the return still to come after one action.
+# - Create the table with `initialize_q_table`, and read one row as the greedy choice.
+# - Watch a table fill in while an agent trains, and draw it over the grid.
+# - See why a fresh table has no arrows, and why a learned one is not exact yet.
 
 # %%
 import matplotlib.pyplot as plt
 import numpy as np
 
 from qlearn_helpers import Config, initialize_q_table, make_env, train
+from qlearn_helpers.course.diagrams import cliff_grid
 from qlearn_helpers.course.oracle import value_iteration
-from qlearn_helpers.course.plots import plot_q_table
+from qlearn_helpers.course.plots import (
+    plot_convergence,
+    plot_learned_vs_exact,
+    plot_q_matrix,
+    plot_q_table,
+    plot_row_choice,
+    plot_table_growth,
+)
 
 # %% [markdown]
-# ## One number per state and action
+# ## How good is each move?
 #
-# $Q(s, a)$, the [*Q-value*](glossary.ipynb#q-value), is the agent's estimate of the total
-# [*discounted*](glossary.ipynb#discount) reward it will collect if it takes action $a$ in state
-# $s$ and plays as well as it can afterwards. Discounted means that a reward counts less the
-# further ahead it lies: one $k$ steps ahead is multiplied by $\gamma^k$, with the discount
-# $\gamma = 0.95$ here. With 48 states and 4 actions there are only 192 such numbers,
-# so we keep them all in a [*Q-table*](glossary.ipynb#q-table): **one row per state, one column
-# per action**.
+# In every state the agent must choose an action. Its rule for choosing is its
+# [*policy*](glossary.ipynb#policy), written $\pi$. A good policy needs to know how good each
+# move is. So the agent keeps one number per state and action.
 #
-# Before any experience the agent knows nothing, and every entry starts at zero.
+# That number is the [*Q-value*](glossary.ipynb#q-value) $Q^\pi(s, a)$. It is the return still
+# to come after taking action $a$ in state $s$, if the agent then follows $\pi$. Two details:
+#
+# - The return depends on what the agent does afterwards, hence the $\pi$. The values of the
+#   best policy have their own name, $Q^*$ (the [*optimal values*](glossary.ipynb#optimal-values)).
+# - Later rewards are [*discounted*](glossary.ipynb#discount): one $k$ steps ahead counts
+#   $\gamma^k$ of its size, with $\gamma = 0.95$ here. Chapter 4 says why.
+#
+# The best route's first step, *up* from the start, is then worth about -9.73 instead of -13.
+#
+# ## The table
+#
+# There are 48 states and 4 actions, so only 192 numbers. We keep them all in a
+# [*Q-table*](glossary.ipynb#q-table): **one row per state, one column per action**. Before any
+# experience the agent knows nothing, and every entry starts at zero.
+
+# %%
+# Figure: The 4 x 12 grid with each cell's state number, which is also its row in the Q-table: row 36 is the start, row 47 the goal.
+cliff_grid(title="Row s of the Q-table belongs to the cell numbered s")
+plt.show()
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -57,17 +80,18 @@ print(Qtable.shape)
 # ## Reading a row
 #
 # The row of a state lists the value of each of its four actions. Acting
-# [*greedily*](glossary.ipynb#greedy) means taking the column with the largest value. In a fresh
-# table all four are zero, a four-way tie, and `np.argmax` returns the first one (up). How ties
-# are broken matters more than it seems: chapter 3 shows why.
+# [*greedily*](glossary.ipynb#greedy) means taking the column with the largest value. The greedy
+# policy of a table does that in every state. In a fresh table all four are zero, a four-way
+# tie. `np.argmax` then returns the first one, *up*. How ties are broken matters: chapter 3
+# shows why.
 
 # %%
 # NBVAL_CHECK_OUTPUT
 print("row of the start state:", Qtable[36], "-> greedy action", int(np.argmax(Qtable[36])))
 
 # %% [markdown]
-# To see what a learned table looks like, let's train for 300 episodes with the helper that
-# chapter 5 builds (don't worry about how yet) and read the same row.
+# To see a learned table, we train for 300 episodes. The helper `train` is built in chapter 5;
+# here we only read what it learned.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -75,66 +99,127 @@ result = train(env, Config(n_training_episodes=300), progress=False)
 learned = result.Qtable
 np.set_printoptions(precision=2, suppress=True)
 print("start row after training [up, right, down, left]:", learned[36])
-# Without a fall an episode pays at least 99 x -1 = -99, so a return of -100 or less means a fall.
-print("training episodes with a fall into the cliff:", int((result.episode_returns <= -100).sum()), "of 300")
+print("greedy action:", int(np.argmax(learned[36])))
 
 # %% [markdown]
-# *Right*, into the cliff, is worth about -109: -100 for the fall and the walk that is still
-# ahead. *Up* is the best of the four, so the row already tells the agent what to do: taking
-# each row's best action is the table's greedy [*policy*](glossary.ipynb#policy).
+# *Right*, into the cliff, is worth about -109: -100 for the fall, and the walk still ahead.
+# *Up* is the best of the four, ahead of *down* by only 0.53. That is enough: the greedy choice
+# reads only the order of the values, not their size.
+
+# %%
+# Figure: Two rows of the table as bars, the fresh start row with four tied zeros and the learned start row where up is highest, each with its greedy choice marked.
+fig, axes = plt.subplots(1, 2, figsize=(10, 3.8), layout="constrained")
+plot_row_choice(axes[0], Qtable[36], title="fresh table, state 36")
+plot_row_choice(axes[1], learned[36], title="after 300 episodes, state 36")
+plt.show()
+
+# %% [markdown]
+# ## The whole table
 #
-# How close is -9.24 to the truth? The exact value of *up* is the 13-step path with each later
-# reward discounted by 0.95: $-(1 + 0.95 + \dots + 0.95^{12}) \approx -9.73$. Value iteration
-# (chapter 5) computes it from the world's model:
+# The table itself is just an array. Here are all 192 numbers, fresh and after training. The
+# dark cells are the moves into the cliff: *right* from the start, *down* from row 2.
+
+# %%
+# Figure: The Q-table as a heat map, 48 states across and 4 actions down, all zero when fresh and after 300 episodes dark where a move falls into the cliff.
+fig, axes = plt.subplots(2, 1, figsize=(11, 4.6), layout="constrained")
+plot_q_matrix(axes[0], Qtable, title="fresh: every value is 0", vmin=float(learned.min()))
+plot_q_matrix(axes[1], learned, title="after 300 episodes", vmin=float(learned.min()))
+plt.show()
+
+# %% [markdown]
+# ## The table filling in
+#
+# Each state is a cell of the grid, so we can draw the table over it. The colour of a cell is
+# its best value, $\max_a Q(s, a)$. We train the same run for 1, 2, 5, … 500 episodes. The
+# pictures show six of these tables. Their titles count the cells whose row has changed.
 
 # %%
 # NBVAL_CHECK_OUTPUT
-Q_star, _ = value_iteration(env, Config().discount_factor)
-print(f"exact Q*(36, up) = {Q_star[36, 0]:.2f}, learned after 300 episodes: {learned[36, 0]:.2f}")
+runs = (1, 2, 5, 10, 20, 50, 100, 200, 300, 500)
+tables = {n: train(env, Config(n_training_episodes=n), progress=False).Qtable for n in runs}
+print("same table as above after 300 episodes:", np.array_equal(tables[300], learned))
+print("Q(36, up) after", {n: round(float(tables[n][36, 0]), 2) for n in runs})
+
+# %%
+# Figure: Six small grids of the best value per cell after 1, 2, 5, 20, 100 and 300 episodes, the changed cells spreading from the start over the top three rows.
+fig = plt.figure(figsize=(11, 6), layout="constrained")
+plot_table_growth(fig, {f"after {n} episode{'s' * (n > 1)}": tables[n] for n in (1, 2, 5, 20, 100, 300)}, env)
+plt.show()
 
 # %% [markdown]
-# The learned value is *above* the exact one. It is not converged yet: values start at 0, above
-# every true value here, and come down towards $Q^*$ as the agent learns. With more episodes
-# it gets there (Try this 3 below; chapter 7 watches it happen).
+# One value, followed over the runs, shows what "not there yet" means. $Q(36, \text{up})$ starts
+# at 0 and comes down. After 300 episodes it is close to its exact value, -9.73. After 500 it
+# is there.
+
+# %%
+# Figure: The learned Q(36, up) against the number of training episodes on a log scale, falling from 0 to the dashed exact value -9.73 by episode 500.
+fig, ax = plt.subplots(figsize=(8, 3.6), layout="constrained")
+plot_convergence(ax, runs, [tables[n][36, 0] for n in runs], value_iteration(env, 0.95)[0][36, 0], "Q(36, up)")
+plt.show()
+
+# %% [markdown]
+# ## Arrows for the greedy action
 #
-# ## The table on the grid
-#
-# Each state is a cell, so we can draw the table over the grid: the colour is the best value
-# of the cell, $\max_a Q(s, a)$, and the arrow is the greedy action. The bottom row is grey
-# except for the start: the cliff cells and the goal (G). The agent *does* step into the cliff:
-# it fell in every one of the 300 training episodes above, because it still explores a lot
-# (chapter 3). But each fall sends it straight back to the start, so it never stands on a cliff
-# cell. Their rows are never updated and stay zero:
+# The next picture adds each cell's greedy action as an arrow. The fresh table gets no arrows:
+# in every cell the four values tie, so no action is preferred yet. The bottom row is grey
+# except for the start: the cliff cells and the goal (G). The agent falls into the cliff often,
+# but each fall sends it straight back to the start. It never stands on a cliff cell, so their
+# rows are never updated and stay zero:
 
 # %%
 # NBVAL_CHECK_OUTPUT
 print("cliff rows (states 37-46) all zero after training:", not learned[37:47].any())
 
-# %% [markdown]
-# The fresh table gets no arrows at all: in every cell the four values are tied, so no action
-# is preferred yet, and the plot says so.
-
 # %%
+# Figure: The fresh table over the grid with no arrows, and the table after 300 episodes with the best value as colour and the greedy action as an arrow in each cell.
 fig, axes = plt.subplots(2, 1, figsize=(9, 6), layout="constrained")
 plot_q_table(Qtable, env, ax=axes[0], title="a fresh table: all zeros")
 plot_q_table(learned, env, ax=axes[1], title="after 300 episodes of Q-learning")
 plt.show()
 
 # %% [markdown]
+# <details><summary>Going deeper: how close is the learned table to the exact one?</summary>
+#
+# This table learns $Q^*$, the values of the best policy. For this small world $Q^*$ can be
+# computed exactly from the world's model, by value iteration (chapter 5). The cell below prints
+# the start row of both. Then the picture compares each cell's best value.
+#
+# </details>
+
+# %%
+# NBVAL_CHECK_OUTPUT
+Q_star, V_star = value_iteration(env, Config().discount_factor)
+print("exact Q*(36, .):", np.round(Q_star[36], 2))
+print("learned Q(36, .):", np.round(learned[36], 2))
+
+# %%
+# Figure: A scatter of each cell's learned best value against its exact value after 300 episodes, most points above the line where they would agree.
+fig, ax = plt.subplots(figsize=(6, 4.5), layout="constrained")
+plot_learned_vs_exact(ax, learned.max(axis=1), V_star, [36, *range(36)])
+plt.show()
+
+# %% [markdown]
+# Most learned values are still *above* the exact ones. They start at 0, above every true value
+# here, and come down as the agent learns.
+#
 # ## Recap
 #
+# - A policy chooses the actions. $Q^\pi(s, a)$ is the return still to come after $a$ in $s$,
+#   when $\pi$ is followed; $Q^*$ is the best policy's.
 # - The Q-table has shape (states, actions) = (48, 4) and starts at zero.
-# - `Qtable[state]` is a row of four action values; `np.argmax` of it is the greedy action.
+# - `np.argmax(Qtable[state])` is the greedy action; only the order of the values matters.
 # - After 300 episodes the values are close to the exact ones, but not there yet.
 #
 # ## Try this
 #
-# 1. Train for 50 episodes instead of 300 and print the start row. Look for *up* at about -6.5:
-#    even further above the exact -9.73, because fewer updates have pulled it down from 0.
-# 2. Print `learned[24]`, the cell above the start. Look for *right* as its best action (about
-#    -8.7) and *down*, back to the start, worse (about -9.8).
-# 3. Train again with `Config(n_training_episodes=3_000)` and print the new table's `[36, 0]`.
-#    Look for it coming down to -9.73, the exact value.
+# 1. Print `learned[24]`, the cell above the start. Predict first: which move is best there?
+#    Look for *right* as its best action (about -8.7) and *down*, back to the start, worse
+#    (about -9.8).
+# 2. Train 500 episodes with `Config(n_training_episodes=500, discount_factor=0.5)` and print
+#    the start row. Look for *up* near -2: with $\gamma = 0.5$ the far future hardly counts,
+#    $-(1 + 0.5 + 0.25 + \dots) \approx -2$.
+# 3. Train with another seed, `Config(n_training_episodes=300, seed=1)`. Look for different
+#    values in the start row, but the same greedy action, *up*.
 #
 # ## Check yourself
 
@@ -147,63 +232,88 @@ quiz("02_q_table")
 # <!-- answer key of quiz 02_q_table: written from qlearn_helpers/grading/quizzes/02_q_table.toml by the build -->
 # <details><summary><b>Reading without running the notebook?</b> Open this for the questions; each answer is folded under its question.</summary>
 #
-# **1. What does Q(s, a) estimate?**
+# **1. What does Q^π(s, a) estimate?**
 #
-# - (a) The total discounted reward from taking a in s and acting well afterwards.
-# - (b) The reward of the next step only.
-# - (c) The probability that a is the best action.
+# - (a) The reward of the next step only.
+# - (b) The rewards collected so far in this episode.
+# - (c) The value of the best action in state s, whichever action a is asked about.
+# - (d) The return still to come after taking a in s, then following π.
 #
 # <details><summary>Answer</summary>
 #
-# **(a) The total discounted reward from taking a in s and acting well afterwards.** It looks ahead over the rest of the episode, not only at the next reward.
+# **(d) The return still to come after taking a in s, then following π.** It counts the reward of a and every reward after it, discounted. The policy π chooses the later actions.
 #
-# - Not (b): That is r; Q also counts every reward after it, discounted.
-# - Not (c): Q is a value in reward units, not a probability.
+# - Not (a): That is r. Q also counts every reward after it, discounted.
+# - Not (b): Q looks forward from (s, a), not back. What is already collected cannot change any more.
+# - Not (c): That is max_b Q(s, b), one number per state. Q(s, a) has one number per action, bad ones too.
 #
 # </details>
 #
-# **2. Why does a table work here and not for a robot's camera images?**
+# **2. Predict: the exact Q*(36, up) is -9.73 at γ = 0.95. What is Q*(36, right), the step into the cliff?**
 #
-# - (a) CliffWalking has only 48 states x 4 actions = 192 numbers to store.
-# - (b) Tables only work when rewards are negative.
-# - (c) Images have no actions.
+# - (a) -10.25.
+# - (b) -109.25.
+# - (c) -100.00.
+# - (d) -113.00.
 #
 # <details><summary>Answer</summary>
 #
-# **(a) CliffWalking has only 48 states x 4 actions = 192 numbers to store.** A table needs one entry per state and action; images have far too many states.
+# **(b) -109.25.** The fall costs -100, then the agent walks the best route from 36: -100 + 0.95 × (-9.73). The Going deeper cell prints it.
 #
-# - Not (b): Tables do not care about the sign of rewards.
-# - Not (c): The trouble is the number of states, not the actions.
+# - Not (a): That is Q*(36, left): a bump into the wall costs only -1. The cliff costs -100.
+# - Not (c): The fall is not the end. The agent is back on the start, with the walk still ahead.
+# - Not (d): That is the undiscounted total, -100 - 13. At γ = 0.95 the walk after the fall counts 0.95 × (-9.73).
 #
 # </details>
 #
-# **3. After 300 episodes Q(36, up) is about -9.24, while the exact optimum is -9.73. Why higher?**
+# **3. After 300 episodes Q(36, up) is about -9.24, while the exact Q*(36, up) is -9.73. Why is it higher?**
 #
-# - (a) Training has not converged yet, and the table started at 0, above every true value.
-# - (b) Q-learning overestimates on purpose.
-# - (c) The optimum is wrong: the best path scores -13.
+# - (a) Exploring makes a move worth more than its exact value.
+# - (b) It started at 0 and has not come all the way down yet.
+# - (c) Maximization bias: a max of estimates is always too high.
+# - (d) The exact value is wrong: the best path scores -13.
 #
 # <details><summary>Answer</summary>
 #
-# **(a) Training has not converged yet, and the table started at 0, above every true value.** Values come down from 0 towards Q*; after 300 episodes this one has not got all the way.
+# **(b) It started at 0 and has not come all the way down yet.** Every true value here is below 0, so the values fall from their start. The picture of Q(36, up) shows it reaching -9.73 by episode 500.
 #
-# - Not (b): It does not: with more training this value reaches -9.73.
-# - Not (c): -13 is the undiscounted total; -9.73 is the same path discounted by 0.95 a step.
+# - Not (a): Q* counts what the move pays, not how the agent learned it. Random moves only decide which values get updated.
+# - Not (c): A max over noisy estimates does lean high on random worlds (chapter 10). But this value is still coming down from 0, and more training brings it to -9.73.
+# - Not (d): That is the undiscounted total. With each later reward discounted by 0.95 the path is worth -9.73.
 #
 # </details>
 #
 # **4. Why has the fresh table's plot no arrows?**
 #
-# - (a) The agent cannot move yet.
-# - (b) In every cell all four values are equal, so no action is preferred.
+# - (a) np.argmax finds no maximum in a row of zeros.
+# - (b) The agent cannot move yet.
 # - (c) Arrows are only drawn after 100 episodes.
+# - (d) All four values tie in every cell.
 #
 # <details><summary>Answer</summary>
 #
-# **(b) In every cell all four values are equal, so no action is preferred.** np.argmax would pick 'up', the first of four ties, but nothing has been learned.
+# **(d) All four values tie in every cell.** No action is preferred yet, so the plot draws none. Nothing has been learned.
 #
-# - Not (a): It can move; the table just has no preference yet.
-# - Not (c): The plot draws an arrow wherever one action stands out.
+# - Not (a): It does find one: np.argmax returns 0, the first of the tied maxima. The plot leaves the arrow out because no action stands out.
+# - Not (b): It can move. The table just has no preference yet.
+# - Not (c): The plot draws an arrow wherever one action stands out, after any number of episodes.
+#
+# </details>
+#
+# **5. Every value in the learned start row is still wrong. Is the greedy action wrong too?**
+#
+# - (a) No: only the order of the values matters.
+# - (b) Yes: wrong values always give a wrong action.
+# - (c) Yes, until every value is within 0.01 of Q*.
+# - (d) It cannot be told without running the policy.
+#
+# <details><summary>Answer</summary>
+#
+# **(a) No: only the order of the values matters.** Up is ahead of the other three, as in Q*. So the greedy choice is already the best move.
+#
+# - Not (b): The greedy choice only compares the four values. Values that are all a little off can keep the right order.
+# - Not (c): No tolerance is needed. The best action is right as soon as it has the largest value in its row.
+# - Not (d): It can: compare the learned row with the exact Q*(36, .) printed in Going deeper. Both rank up first.
 #
 # </details>
 #

@@ -18,15 +18,13 @@ if "google.colab" in sys.modules:
 # # Chapter 3 — Epsilon-greedy and its decay
 #
 # **In this chapter you will**
-# - See when an agent that only exploits what it knows gets stuck, and when it explores by itself.
+# - See why an agent must explore as well as exploit what it knows.
+# - Choose actions epsilon-greedily, and count how often each action comes up.
+# - Follow epsilon down the article's exponential decay, and see what the agent does meanwhile.
+# - See when a greedy learner explores by itself, and when it gets stuck.
 # - See how the table's starting values decide that: optimistic, zero and pessimistic starts.
-# - Learn how ties between equal values are broken, and why it matters.
-# - Choose actions epsilon-greedily with `epsilon_greedy`, and count how often each action comes up.
-# - Follow epsilon down the article's exponential decay, and change it with sliders.
 
 # %%
-import inspect
-
 import ipywidgets as widgets
 import matplotlib.pyplot as plt
 import numpy as np
@@ -39,158 +37,59 @@ from qlearn_helpers import (
     initialize_q_table,
     make_env,
     train,
+    transition_table,
 )
+from qlearn_helpers.course.diagrams import epsilon_greedy_tree
+from qlearn_helpers.course.many_runs import train_many
 from qlearn_helpers.course.oracle import greedy_return, value_iteration
+from qlearn_helpers.course.plots import (
+    plot_action_shares,
+    plot_episode_lengths,
+    plot_epsilon_run,
+    plot_row_choice,
+    plot_start_values,
+)
 from qlearn_helpers.worlds import WORLDS
 
 # %% [markdown]
-# ## Exploration vs exploitation
+# ## Explore or exploit
 #
-# An agent can **exploit** — take the best action it knows — or
-# [**explore**](glossary.ipynb#exploration) — try something else to learn more. An agent that only
-# exploits acts [*greedily*](glossary.ipynb#greedy). Does it get stuck? On the cliff, surprisingly,
-# it does not. Here is a greedy learner: epsilon, the chance of a random move, is 0 throughout.
-
-# %%
-# NBVAL_CHECK_OUTPUT
-cliff = make_env("CliffWalking-v1")
-greedy = Config(n_training_episodes=50, max_epsilon=0, min_epsilon=0)
-result = train(cliff, greedy, progress=False)
-print("lengths of the first 8 episodes:", result.episode_lengths[:8])
-print("lengths of the last 8 episodes: ", result.episode_lengths[-8:])
-print("greedy evaluation after 50 episodes:", evaluate_agent(cliff, greedy.max_steps, 1, result.Qtable, ()))
-
-# %% [markdown]
-# It finds the best path, -13, without a single random move. The reason is the table's
-# starting value. Every step here costs at least -1, so every true value is negative, and a
-# table of zeros is **optimistic**: it expects more than the world gives. Each move the agent
-# tries drops below 0; the moves it has not tried still say 0 and look better. So the greedy
-# choice keeps moving on to untried moves. The first episodes are long (most hit the 99-step
-# cap) while it tries them; they get shorter as it learns, and the last ones mostly take the
-# 13-step path.
-#
-# FrozenLake (not slippery) is different. It is a 4 × 4 frozen lake: the agent starts in the
-# top-left corner and must walk to the goal in the bottom-right corner; stepping into one of
-# its holes ends the episode. Its only reward is +1 at the goal; every other step pays 0. A
-# greedy learner there never finds the goal:
-
-# %%
-# NBVAL_CHECK_OUTPUT
-world = WORLDS["FrozenLake, not slippery"]
-lake = make_env(world.env_id, **world.env_kwargs)
-greedy_lake = world.config.replace(n_training_episodes=200, max_epsilon=0.0, min_epsilon=0.0)
-result = train(lake, greedy_lake, progress=False)
-print("episodes that reached the goal:", int((result.episode_returns > 0).sum()), "of 200")
-print("largest |value| in the table:", np.abs(result.Qtable).max())
-print("episode lengths:", set(result.episode_lengths.tolist()))
-
-# %% [markdown]
-# Every reward it meets is 0, so every target is 0 and every value stays 0. Nothing ever makes
-# one action look better than another. Each choice is a four-way tie, which `argmax` breaks
-# towards action 0, *left*: the agent pushes the wall at the start for all 100 steps of every
-# episode. With exploration (the world's tuned settings, here the article's own: epsilon starts
-# at 1 and decays) it does find the goal, and its greedy policy then reaches it every time:
-
-# %%
-# NBVAL_CHECK_OUTPUT
-result = train(lake, world.config, progress=False)
-print("episodes that reached the goal:", int((result.episode_returns > 0).sum()), "of",
-      world.config.n_training_episodes)
-print("greedy policy reaches the goal with probability", greedy_return(lake, result.Qtable, 100))
-
-# %% [markdown]
-# > **Theory: [optimistic initial values](glossary.ipynb#optimistic-initial-values)** (Sutton & Barto, 2018, §2.6)
-# >
-# > Start every cell at the same value $Q_0(s, a) = q_0$. If $q_0$ is above every true value
-# > $Q^*(s, a)$, each update pulls a tried action *down* below its untried neighbours:
-# > $Q(s, a) \leftarrow Q(s, a) + \alpha\,(\text{target} - Q(s, a))$ with target $< q_0$.
-# >
-# > *Intuition:* a table that expects too much is disappointed by every move it tries, so it
-# > tries the others. A start below the true values does the opposite: every tried move looks
-# > better than the untried ones, and the agent repeats itself.
-# >
-# > `Config(initial_value=...)` sets $q_0$ (the article's is 0). On the lake no true value is
-# > above 1, the goal's reward, so a start of 1.0 is optimistic and the greedy learner finds the
-# > goal. On the cliff a start of -100 is pessimistic: it is below the true value of every move
-# > except a fall into the cliff (about -109), and the greedy learner fails there too:
-
-# %%
-# NBVAL_CHECK_OUTPUT
-result = train(lake, greedy_lake.replace(initial_value=1.0), progress=False)
-print(f"lake, greedy, start 1.0:    goal in {int((result.episode_returns > 0).sum())} of 200 episodes, "
-      f"greedy policy reaches it with probability {greedy_return(lake, result.Qtable, 100)}")
-result = train(cliff, greedy.replace(initial_value=-100.0), progress=False)
-print(f"cliff, greedy, start -100:  greedy evaluation {evaluate_agent(cliff, 99, 1, result.Qtable, ())[0]}, "
-      f"greedy action 'up' in {int((result.Qtable.argmax(axis=1) == 0).sum())} of 48 cells")
-
-# %% [markdown]
-# With the pessimistic start the first move, *up*, gets a target of
-# $-1 + 0.95 \times (-100) = -96$, better than the -100 of the untried moves. So the agent keeps
-# going up, reaches the top-left corner and pushes the wall until the episode is cut at 99
-# steps. It never learns that there is a goal.
-#
-# > **Theory: how [ties are broken](glossary.ipynb#tie-breaking)** (Sutton & Barto, 2018, §2.4)
-# >
-# > The greedy action is $\arg\max_a Q(s, a)$. When several actions share the largest value,
-# > `np.argmax` (and this course's `greedy_action`) takes the **lowest** of them:
-# > $\min\{a : Q(s, a) = \max_b Q(s, b)\}$. The book's bandit algorithm breaks ties at random
-# > instead.
-# >
-# > *Intuition:* on a fresh table every cell is a tie, so the tie rule alone decides the first
-# > greedy moves. Even the exact optimum has ties on the cliff, where two moves are equally good:
-
-# %%
-# NBVAL_CHECK_OUTPUT
-Q_star, _ = value_iteration(cliff, 0.95)
-tied = [s for s in range(36) if np.isclose(Q_star[s], Q_star[s].max()).sum() > 1]
-print(f"{len(tied)} of the 36 cells of the top three rows have two or more best actions in Q*")
-print("top-left corner, state 0, [up, right, down, left]:", np.round(Q_star[0], 2))
-
-# %% [markdown]
-# At the top-left corner *right* and *down* are both best: either way the goal is the same
-# number of steps away. `argmax` takes *right*; every optimal path is 13 steps, so it does not
-# change the score here. On the lake it decides everything: breaking ties at random, a greedy
-# learner on the zero table wanders instead of pushing the wall, and finds the goal. (This small
-# loop is only for the comparison; the package always breaks ties towards the lowest action.)
-
-# %%
-# NBVAL_CHECK_OUTPUT
-rng = np.random.default_rng(0)
-Qtable, reached = initialize_q_table(16, 4), 0
-for episode in range(200):
-    state, _ = lake.reset(seed=0 if episode == 0 else None)
-    for step in range(100):
-        ties = np.flatnonzero(Qtable[state] == Qtable[state].max())
-        action = int(rng.choice(ties))  # greedy, ties broken at random
-        new_state, reward, terminated, truncated, _ = lake.step(action)
-        future = 0.0 if terminated else Qtable[new_state].max()
-        Qtable[state, action] += 0.7 * (reward + 0.95 * future - Qtable[state, action])
-        state, reached = new_state, reached + (reward > 0)
-        if terminated:
-            break
-print("random tie-breaking, epsilon 0: goal reached in", int(reached), "of 200 episodes")
-
-# %% [markdown]
-# So whether a greedy learner finds the lake's goal depends on two choices: the starting values
-# and the tie rule. From a zero table, with ties always broken towards the same action, it never
-# does; an optimistic start or random tie-breaking is enough. Epsilon-greedy exploration does
-# not depend on either choice.
+# An agent can **exploit**: take the best action it knows. Or it can
+# [**explore**](glossary.ipynb#exploration): try something else, to learn more. An agent that
+# only exploits acts [*greedily*](glossary.ipynb#greedy). It may never try the move that
+# would have been best. So a learner needs some of both.
 #
 # ## Epsilon-greedy
 #
-# [*Epsilon-greedy*](glossary.ipynb#epsilon-greedy) explores on purpose: with probability
-# $\varepsilon$ it takes a uniformly random action, otherwise the greedy one. The random branch
-# gives each of the 4 actions probability $\varepsilon / 4$, the greedy action included. So the
-# greedy action comes up with probability $1 - \varepsilon + \varepsilon / 4$ and each other
-# action with $\varepsilon / 4$. Here is the package's `epsilon_greedy`, the function exercise 3
-# asks you to write. Its first two checks only turn bad input into clear errors, and
-# `greedy_action` is `int(np.argmax(Qtable[state]))`:
+# [*Epsilon-greedy*](glossary.ipynb#epsilon-greedy) explores on purpose. It flips a coin
+# first. With probability $\varepsilon$ (epsilon) it takes a uniformly random action.
+# Otherwise it takes the greedy one. The random branch can pick the greedy action too. So with
+# $n$ actions the greedy action comes up with probability
+#
+# $$\pi(a^* \mid s) = 1 - \varepsilon + \frac{\varepsilon}{n}, \qquad
+#   \pi(a \mid s) = \frac{\varepsilon}{n} \text{ for each other action } a.$$
+#
+# Here $a^* = \arg\max_a Q(s, a)$. As pseudocode, in the style of Sutton & Barto:
+#
+# ```text
+# Epsilon-greedy: choose an action in state s
+# Input: table Q, state s, epsilon in [0, 1], random generator rng
+# u ← a uniform random number in [0, 1), drawn from rng
+# if u < epsilon:                         # explore
+#     return an action drawn uniformly from all n actions, with rng
+# else:                                   # exploit
+#     return argmax_a Q(s, a)             # ties go to the lowest action
+# ```
 
 # %%
-print(inspect.getsource(epsilon_greedy))
+# Figure: Epsilon-greedy as a tree for epsilon 0.2: the explore branch (0.2) splits four ways at 0.05 each, the exploit branch (0.8) takes the best action, so up comes up 0.85 of the time.
+epsilon_greedy_tree(epsilon=0.2)
+plt.show()
 
 # %% [markdown]
-# We check the probabilities by counting 10,000 choices:
+# The package's `epsilon_greedy` does exactly this; exercise 3 asks you to write your own. We
+# count 10,000 choices in the start state. The row below pretends the agent has already
+# learned a little, so *up* is the greedy action.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -198,29 +97,34 @@ rng = np.random.default_rng(0)
 Qtable = initialize_q_table(48, 4)
 Qtable[36] = [-1.0, -100.0, -5.0, -5.0]  # pretend the agent already learned a little
 
-for epsilon in (0.0, 0.5, 1.0):
+shares = {}
+for epsilon in (0.0, 0.2, 0.5, 1.0):
     actions = [epsilon_greedy(Qtable, 36, epsilon, rng) for _ in range(10_000)]
-    share = np.bincount(actions, minlength=4) / len(actions)
-    print(f"epsilon={epsilon:.1f}: share of each action {np.round(share, 2)}, "
+    shares[epsilon] = np.bincount(actions, minlength=4) / len(actions)
+    print(f"epsilon={epsilon:.1f}: share of each action {np.round(shares[epsilon], 3)}, "
           f"expected for up {1 - epsilon + epsilon / 4:.3f}")
 
+# %%
+# Figure: Bars of the counted share of each action for epsilon 0, 0.2, 0.5 and 1, each next to a black tick at its expected share.
+fig, ax = plt.subplots(figsize=(9, 4), layout="constrained")
+plot_action_shares(ax, shares)
+plt.show()
+
 # %% [markdown]
-# The random generator `rng` is passed in on purpose: seeding it (`np.random.default_rng(0)`)
-# makes every choice, and so a whole training run, repeatable.
+# The random generator `rng` is passed in on purpose. Seeding it, `np.random.default_rng(0)`,
+# makes every choice repeat, and so a whole training run.
 #
 # ## Decaying epsilon
 #
-# Early on the agent knows little and should explore a lot; later it should mostly use what
-# it learned. The article lowers epsilon once per episode, exponentially (an
-# [*epsilon decay*](glossary.ipynb#epsilon-decay)):
+# Early on the agent knows little and should explore a lot. Later it should mostly use what it
+# learned. The article lowers epsilon once per episode, exponentially. This is an
+# [*epsilon decay*](glossary.ipynb#epsilon-decay):
 #
 # $$\varepsilon(\text{episode}) = \varepsilon_{\min} + (\varepsilon_{\max} - \varepsilon_{\min})\, e^{-\lambda \cdot \text{episode}}$$
 #
-# with $\varepsilon_{\max} = 1$, $\varepsilon_{\min} = 0.05$ and decay rate $\lambda = 0.0005$, the
-# defaults of `Config`. In code:
-
-# %%
-print(inspect.getsource(decay_epsilon))
+# Here $\varepsilon_{\max} = 1$, $\varepsilon_{\min} = 0.05$ and the decay rate $\lambda$ is
+# 0.0005, the defaults of `Config`. At episode 0 epsilon is $\varepsilon_{\max}$. It then falls
+# towards its floor $\varepsilon_{\min}$, and never below it.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -229,13 +133,11 @@ print([round(decay_epsilon(e, config.min_epsilon, config.max_epsilon, config.dec
        for e in (0, 1_000, 2_000, 6_000, 10_000, 100_000)])
 
 # %% [markdown]
-# After the 2,000 episodes our `make run` uses (in Colab, the same command in a cell:
-# `!python -m qlearn_helpers train`), epsilon is still about 0.4: the agent still
-# explores a lot while it trains, even though its *greedy* policy already walks the best path
-# (chapter 6 shows it scoring -13 after those 2,000 episodes). Around episode 6,000 it is down
-# to about 0.1, close to its floor of 0.05. The curve with the article's values:
+# By episode 2,000 epsilon is still about 0.4. Around episode 6,000 it is down to about 0.1,
+# close to its floor. Here is the curve with the article's values.
 
 # %%
+# Figure: The article's epsilon schedule over 20,000 episodes, falling from 1 towards its floor of 0.05, with the floor drawn as a dotted line.
 def draw_decay(max_epsilon=1.0, min_epsilon=0.05, decay_rate=0.0005, episodes=20_000):
     x = np.arange(episodes)
     y = [decay_epsilon(e, min(min_epsilon, max_epsilon), max_epsilon, decay_rate) for e in x]
@@ -251,11 +153,9 @@ def draw_decay(max_epsilon=1.0, min_epsilon=0.05, decay_rate=0.0005, episodes=20
 draw_decay()
 
 # %% [markdown]
-# ## Move the sliders
-#
-# Change the values and watch the curve. What decay rate brings epsilon near its floor within
-# 1,000 episodes? (Run the notebook to use the sliders; the picture above is the same curve at
-# the article's values.)
+# Change the values with the sliders and watch the curve. What decay rate brings epsilon near
+# its floor within 1,000 episodes? Run the notebook to use the sliders. The picture above is the
+# curve at the article's values.
 
 # %%
 _ = widgets.interact(
@@ -268,26 +168,196 @@ _ = widgets.interact(
 )
 
 # %% [markdown]
+# ## What the agent does while epsilon falls
+#
+# Our `make run` trains for 2,000 episodes (in Colab, `!python -m qlearn_helpers train`). Here is
+# such a run. The three panels share one axis of episodes.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+cliff = make_env("CliffWalking-v1")
+run = train(cliff, Config(n_training_episodes=2_000), progress=False)
+falls = run.episode_returns <= -100  # without a fall an episode pays at least 99 x -1 = -99
+print(f"first 100 episodes: {falls[:100].mean():.0%} with a fall, {run.episode_lengths[:100].mean():.1f} steps")
+print(f"last 500 episodes:  {falls[-500:].mean():.0%} with a fall, {run.episode_lengths[-500:].mean():.1f} steps")
+print(f"epsilon at the end: {run.epsilons[-1]:.2f}; greedy evaluation: {evaluate_agent(cliff, 99, 1, run.Qtable, ())}")
+
+# %%
+# Figure: Three panels over 2,000 episodes: epsilon falls from 1 to 0.4, the share of episodes with a fall drops from all to about 60 %, and episodes shorten from 99 steps to under 40.
+fig = plt.figure(figsize=(9, 6), layout="constrained")
+plot_epsilon_run(fig, run.epsilons, run.episode_returns, run.episode_lengths)
+plt.show()
+
+# %% [markdown]
+# At first every episode falls, and nearly all hit the 99-step cap. At the end about two in
+# three still fall, since epsilon is still 0.4. Yet the *greedy* policy already walks the best
+# path: -13. Training reward and greedy evaluation measure different things (chapter 6).
+#
+# ## Can a greedy learner explore by itself?
+#
+# Set epsilon to 0 throughout: no random move ever. On the cliff this greedy learner still
+# finds the best path.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+greedy = Config(n_training_episodes=50, max_epsilon=0, min_epsilon=0)
+result = train(cliff, greedy, progress=False)
+print("lengths of the first 8 episodes:", result.episode_lengths[:8])
+print("lengths of the last 8 episodes: ", result.episode_lengths[-8:])
+print("greedy evaluation after 50 episodes:", evaluate_agent(cliff, greedy.max_steps, 1, result.Qtable, ()))
+
+# %% [markdown]
+# The reason is the table's starting value, and its effect on the first try of each move.
+#
+# > **Theory: [optimistic initial values](glossary.ipynb#optimistic-initial-values)**
+# > (Sutton & Barto, 2018, §2.6)
+# >
+# > Start every cell at the same value $q_0$. In a fresh state all moves tie, so the greedy
+# > agent takes one. Say it costs $r = -1$ and the next state is still fresh. The update moves
+# > the tried value towards the target $r + \gamma q_0$ (chapter 5 builds it). The tried move
+# > now looks *worse* than its untried neighbours exactly when
+# >
+# > $$r + \gamma q_0 < q_0 \iff q_0 > \frac{r}{1 - \gamma} = \frac{-1}{1 - 0.95} = -20.$$
+# >
+# > Then the agent moves on to an untried action: it explores by itself. Below $-20$ the
+# > tried move looks *better*, and the agent repeats it forever.
+# >
+# > *Intuition:* $-20 = -1 - 0.95 - 0.95^2 - \dots$ is the value of repeating a $-1$ move
+# > forever. A start above that is disappointed by every move; a start below it is pleased.
+#
+# So the dividing line on the cliff is -20. It is *not* the true values, which for the moves
+# that do not fall lie between -1 and about -10.7. The cell trains the greedy learner from many
+# starting values, 50 episodes each.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+Q_star, _ = value_iteration(cliff, 0.95)
+model = transition_table(cliff)
+safe = (model.reward[:37, :, 0] == -1)  # the moves that do not fall, from the 37 cells one stands on
+print(f"true values of the moves that do not fall: {Q_star[:37][safe].min():.2f} to {Q_star[:37][safe].max():.0f}")
+starts = [0, -5, -10, -11, -15, -19, -19.9, -20, -20.5, -21, -25, -30]
+scores, lengths = {}, {}
+for q0 in starts:
+    trained = train(cliff, greedy.replace(initial_value=q0), progress=False)
+    scores[q0] = evaluate_agent(cliff, 99, 1, trained.Qtable, ())[0]
+    lengths[f"start {q0}"] = trained.episode_lengths
+print(scores)
+
+# %%
+# Figure: Greedy evaluation against the starting value from 0 to -30: -13 for every start above -20, -99 from -20 down, with the band of true values (-10.73 to -1) well to the right of the dashed line at -20.
+fig, ax = plt.subplots(figsize=(9, 4), layout="constrained")
+plot_start_values(ax, starts, list(scores.values()), -1 / (1 - 0.95), Q_star[:37][safe].min(), -1)
+plt.show()
+
+# %% [markdown]
+# Starts of -11, -15 and -19.9 lie below every true value, yet they score -13. From -20 down
+# the learner is stuck at -99. Its episode lengths show the difference.
+
+# %%
+# Figure: Episode lengths over 50 greedy training episodes for starts 0, -15 and -25: the first two shorten to the 13-step path after a few long episodes, the start of -25 hits the 99-step cap every time.
+fig, ax = plt.subplots(figsize=(8, 3.6), layout="constrained")
+plot_episode_lengths(ax, {k: lengths[k] for k in ("start 0", "start -15", "start -25")})
+plt.show()
+
+# %% [markdown]
+# Take a start of -100. *Up* gets a target of $-1 + 0.95 \times (-100) = -96$, better than
+# -100. So the agent keeps going up, then pushes the top wall until the cap. It changes only 4
+# cells of its table.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+stuck = train(cliff, greedy.replace(initial_value=-100.0), progress=False).Qtable
+print("cells that changed:", [tuple(int(i) for i in cell) for cell in np.argwhere(stuck != -100)])
+
+# %% [markdown]
+# The four cells are *up* from 36, 24, 12 and 0. Every other cell still ties at -100, and ties
+# go to *up*.
+#
+# <details><summary>Going deeper: FrozenLake, where the zero table is not enough, and how ties are broken</summary>
+#
+# FrozenLake (not slippery) is a 4 × 4 lake. The agent starts top left and must reach the goal
+# bottom right; a hole ends the episode. The goal pays +1 and every other step 0. So every
+# target is 0, and a zero table never moves. Each choice is a four-way tie, and `np.argmax`
+# takes action 0, *left* on the lake. So the greedy learner pushes the left wall, 100 steps in
+# every episode.
+#
+# </details>
+
+# %%
+# NBVAL_CHECK_OUTPUT
+world = WORLDS["FrozenLake, not slippery"]
+lake = make_env(world.env_id, **world.env_kwargs)
+greedy_lake = world.config.replace(n_training_episodes=200, max_epsilon=0.0, min_epsilon=0.0)
+result = train(lake, greedy_lake, progress=False)
+print("episodes that reached the goal:", int((result.episode_returns > 0).sum()), "of 200")
+print("largest |value| in the table:", np.abs(result.Qtable).max())
+print("episode lengths:", set(result.episode_lengths.tolist()))
+
+# %% [markdown]
+# <details><summary>Going deeper, continued: three ways out on the lake</summary>
+#
+# - An optimistic start: no true value on the lake is above 1, so a start of 1.0 is above all.
+# - Random [*tie-breaking*](glossary.ipynb#tie-breaking), as in Sutton & Barto's bandits
+#   (§2.4). `train_many` can do it; `train` always takes the lowest action.
+# - Epsilon-greedy, with the article's schedule.
+#
+# The cell tries each. With epsilon-greedy the start hardly matters for *finding* the goal. It
+# can change how often, as the counts for starts of 0, -1 and -10 show.
+#
+# Ties matter on the cliff too, though less. Even the exact $Q^*$ has them. At the top-left
+# corner *right* and *down* are equally good: the goal is as many steps away either way. The
+# last picture reads that row of $Q^*$ as `np.argmax` does.
+#
+# </details>
+
+# %%
+# Figure: Gymnasium's drawing of the 4 x 4 FrozenLake, not slippery: the agent top left, four holes, the goal bottom right.
+lake_picture = make_env(world.env_id, render_mode="rgb_array", **world.env_kwargs)
+lake_picture.reset(seed=0)
+plt.figure(figsize=(3.5, 3.5))
+plt.imshow(lake_picture.render())
+plt.title("FrozenLake 4 x 4: start top left, goal bottom right")
+plt.axis("off")
+plt.show()
+
+# %%
+# NBVAL_CHECK_OUTPUT
+result = train(lake, greedy_lake.replace(initial_value=1.0), progress=False)
+print(f"greedy, start 1.0:      goal in {int((result.episode_returns > 0).sum())} of 200 episodes, "
+      f"greedy policy reaches it with probability {greedy_return(lake, result.Qtable, 100)}")
+many = train_many(world.env_id, greedy_lake, 20, ties="random", seed=0, **world.env_kwargs)
+print(f"greedy, random ties:    {int(((many.episode_returns > 0).sum(axis=1) > 0).sum())} of 20 runs "
+      "reach the goal at least once")
+for q0 in (0.0, -1.0, -10.0):
+    result = train(lake, world.config.replace(initial_value=q0), progress=False)
+    print(f"epsilon-greedy, start {q0:5}: goal in {int((result.episode_returns > 0).sum())} of "
+          f"{world.config.n_training_episodes} episodes, greedy policy reaches it with probability "
+          f"{greedy_return(lake, result.Qtable, 100)}")
+
+# %%
+# Figure: The exact Q* row of the top-left corner of the cliff as bars: right and down tie for the best value, and np.argmax takes right, the lower action number.
+fig, ax = plt.subplots(figsize=(6, 3.6), layout="constrained")
+plot_row_choice(ax, value_iteration(cliff, 0.95)[0][0], title="exact Q* at the top-left corner, state 0")
+plt.show()
+
+# %% [markdown]
 # ## Recap
 #
-# - A greedy learner explores by itself only while its table is optimistic: on the cliff a zero
-#   table is, on the lake it is not, and a start of -100 is not on the cliff either.
-# - Ties go to the lowest action here; on a fresh table that rule decides the first moves.
-# - Epsilon-greedy: random with probability $\varepsilon$ (each action $\varepsilon / 4$), else
-#   the greedy action. Pass a seeded `rng` so runs repeat exactly.
-# - Epsilon decays per episode from $\varepsilon_{\max}$ towards $\varepsilon_{\min}$.
+# - Epsilon-greedy: a random action with probability $\varepsilon$ (each $\varepsilon / 4$), else
+#   the greedy one. Pass a seeded `rng` so runs repeat exactly.
+# - Epsilon decays once per episode from $\varepsilon_{\max}$ towards $\varepsilon_{\min}$.
+# - A greedy learner explores by itself only while each tried move disappoints it. On the
+#   cliff that holds for every start above $-1/(1-\gamma) = -20$, not only above the true values.
+# - On FrozenLake a zero start is not enough: every reward is 0, and the tie rule decides.
 #
 # ## Try this
 #
-# 1. Train the greedy cliff learner with `greedy.replace(initial_value=-5.0)`, then `-20.0`, and
-#    evaluate each as in the first cell. Look for one that still scores -13 and one stuck at -99.
-#    The true values of the moves that do not fall lie between -1 and about -10.7 (the top-left
-#    corner's `Q_star[0]`): which start is above most of them, and which is below all of them?
-# 2. Give the lake learner `greedy_lake.replace(initial_value=0.01)`, still with epsilon 0. Look
-#    at how many of the 200 episodes reach the goal: is a tiny optimism enough?
+# 1. Predict first: the greedy cliff learner with `greedy.replace(initial_value=-15.0)`, -13 or
+#    -99? Then try -25. Look for -13, then -99: the line is at -20, not at the true values.
+# 2. Move the line: add `discount_factor=0.9` to the same `replace`. Now $-1/(1-0.9) = -10$.
+#    Look for a start of -9.9 scoring -13 and -10.5 scoring -99.
 # 3. In the share cell, set `Qtable[36] = 0` (a four-way tie) and count again. Look for *up*
-#    getting $1 - 3\varepsilon/4$ and the others $\varepsilon/4$: the tie goes to *up*, which then
-#    plays the part of the greedy action.
+#    getting $1 - 3\varepsilon/4$ and the others $\varepsilon/4$: the tie goes to *up*.
 # 4. With the sliders, set the decay rate to 0.005. Look for epsilon near its floor by episode
 #    1,000.
 #
@@ -304,61 +374,69 @@ quiz("03_epsilon_greedy")
 #
 # **1. With epsilon = 0.2 and 4 actions, how often does epsilon-greedy take the greedy action?**
 #
-# - (a) 0.8 + 0.2 / 4 = 0.85 of the time.
-# - (b) 0.8 of the time.
-# - (c) 0.2 of the time.
+# - (a) 0.867 of the time.
+# - (b) 0.85 of the time.
+# - (c) 0.80 of the time.
+# - (d) 0.20 of the time.
 #
 # <details><summary>Answer</summary>
 #
-# **(a) 0.8 + 0.2 / 4 = 0.85 of the time.** 0.8 from the greedy branch, plus 0.05 when the random branch happens to pick it too.
+# **(b) 0.85 of the time.** The greedy branch gives 0.8. The random branch adds 0.2 / 4 = 0.05, when it happens to pick the greedy action too.
 #
-# - Not (b): The random branch can pick the greedy action as well: add 0.2 / 4.
-# - Not (c): 0.2 is the chance of the random branch, not of the greedy action.
+# - Not (a): That is 0.8 + 0.2 / 3: a random action from 3 actions, as rng.integers(n_actions - 1) draws. The random branch picks from all 4.
+# - Not (c): That forgets that the random branch can pick the greedy action as well. Add 0.2 / 4.
+# - Not (d): That is the chance of the random branch, not of the greedy action.
 #
 # </details>
 #
-# **2. Epsilon is 0 from the start. Why does the agent still find the 13-step path on the cliff?**
+# **2. Predict: a greedy learner (epsilon 0) on the cliff starts every cell at -15, below every true value of a safe move. What does it score after 50 episodes?**
 #
-# - (a) It does not: a greedy agent never learns.
-# - (b) Every true value is negative, so the zeros are optimistic: each tried move looks worse than the untried ones.
-# - (c) The cliff pushes it to the goal.
+# - (a) -99: it repeats its first move until the cap.
+# - (b) -17: it learns the long way along the top row.
+# - (c) It cannot be told: a greedy run depends on luck.
+# - (d) -13: it still explores by itself.
 #
 # <details><summary>Answer</summary>
 #
-# **(b) Every true value is negative, so the zeros are optimistic: each tried move looks worse than the untried ones.** An action's value drops below 0 once tried, so the greedy choice moves on to another.
+# **(d) -13: it still explores by itself.** A -1 move's target is -1 + 0.95 × (-15) = -15.25, below -15. So each tried move disappoints, and the agent moves on. The sweep cell shows -13.
 #
-# - Not (a): The cell shows -13 after 50 greedy episodes on the cliff; it fails on FrozenLake instead.
-# - Not (c): The cliff sends it back to the start, not forward.
+# - Not (a): That happens only from -20 down, as the sweep cell shows. At -15 a tried move's target is below the start.
+# - Not (b): Nothing makes this learner prefer the top row. Its greedy policy ends on the 13-step path.
+# - Not (c): With epsilon 0 and ties broken towards the lowest action there is no luck at all. The run is the same every time.
 #
 # </details>
 #
-# **3. Why does the greedy agent never find FrozenLake's goal from a zero table?**
+# **3. Why does a start of -20 separate the greedy learners that explore from those that get stuck, at γ = 0.95?**
 #
-# - (a) The lake is slippery.
-# - (b) Its discount is too small.
-# - (c) Every reward it meets is 0, so every value stays 0, and ties always pick the same move.
+# - (a) -20 is the lowest true value of a move that does not fall.
+# - (b) The 99-step cap: 99 steps of -1, discounted by 0.95, add up to about -20.
+# - (c) Below -20 the update rule stops changing the table.
+# - (d) A -1 move's target, -1 + 0.95 q0, is below q0 only when q0 > -20.
 #
 # <details><summary>Answer</summary>
 #
-# **(c) Every reward it meets is 0, so every value stays 0, and ties always pick the same move.** Nothing ever makes one action look better, and argmax breaks ties towards action 0 (left).
+# **(d) A -1 move's target, -1 + 0.95 q0, is below q0 only when q0 > -20.** Above -20 every tried move looks worse than the untried ones. Below it the tried move looks better, and is repeated.
 #
-# - Not (a): The lake in that cell is not slippery; it is deterministic.
-# - Not (b): No reward ever arrives, so the discount has nothing to discount.
+# - Not (a): The lowest is about -10.73, as the chapter prints. Starts from -11 to -19.9 are below every such value, and still explore.
+# - Not (b): That sum is -19.88, close to -20 because the cap is long. But the line comes from one update's target, and needs no cap.
+# - Not (c): The table does change below -20: the tried move rises above the start. It stops changing only at exactly -20.
 #
 # </details>
 #
 # **4. What does a start of -100 in every cell do to the greedy learner on the cliff?**
 #
-# - (a) It is pessimistic: tried moves look better than untried ones, so the agent repeats them and never reaches the goal.
-# - (b) Nothing: the start value does not matter.
-# - (c) It teaches the agent the safe path along the top row.
+# - (a) Any start below the true values does the same, -11 included.
+# - (b) It avoids the cliff and walks the top row to the goal.
+# - (c) It repeats its first move, up, and never reaches the goal.
+# - (d) Nothing: the start value does not matter.
 #
 # <details><summary>Answer</summary>
 #
-# **(a) It is pessimistic: tried moves look better than untried ones, so the agent repeats them and never reaches the goal.** A tried move's value rises above -100, so the greedy choice keeps taking it: the agent goes up and pushes the top-left wall until the 99-step cap, and evaluates at -99.
+# **(c) It repeats its first move, up, and never reaches the goal.** Up gets the target -1 + 0.95 × (-100) = -96, above the untried -100. So the agent keeps going up and pushes the top wall until the cap.
 #
-# - Not (b): With epsilon 0 it decides everything; the cell shows -99 instead of -13.
-# - Not (c): It learns no path at all: it never reaches the goal, so its greedy evaluation is -99, the 99-step cap.
+# - Not (a): That was an old claim of this chapter, and it is false. Starts of -11, -15 and -19.9 all score -13.
+# - Not (b): It learns no path at all. It never reaches the goal, so its greedy evaluation is -99, the cap.
+# - Not (d): With epsilon 0 it decides everything. The cell shows -99 instead of -13.
 #
 # </details>
 #
@@ -372,5 +450,5 @@ quiz("03_epsilon_greedy")
 # and write `epsilon_greedy` and `decay_epsilon`; the checkers tell you what to fix. Worked
 # versions are in `solutions/`, for afterwards.
 #
-# **Next:** [Chapter 5 — The update rule and the training loop](05_training.ipynb): how the
-# values in the table are learned.
+# **Next:** [Chapter 4 — Returns, values and learning them from experience](04_values.ipynb):
+# what a value really is, and two ways to learn one from episodes.

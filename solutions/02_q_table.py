@@ -51,3 +51,28 @@ for seed in range(1, 6):  # five more sets of cases, drawn from other seeds
 # NBVAL_CHECK_OUTPUT
 Qtable = initialize_q_table(48, 4)
 print(Qtable.shape, Qtable.sum())
+
+# %% [markdown]
+# ## Why? (a question to answer in words)
+#
+# The check insists on floats. Why must a Q-table hold floats and not integers? Think of the
+# first update of chapter 5: the agent steps *up* from the start (reward -1), and the value
+# moves 0.7 of the way there. Write your answer, then open the model answer.
+#
+# <details><summary>Model answer</summary>
+#
+# One update moves a value by a fraction of the way, here by 0.7 x (-1) = -0.7. An integer
+# table cuts -0.7 to 0 when it stores it. Every small step is lost, and the table never moves.
+# The cell below runs that update on an integer table and on a float one.
+#
+# </details>
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from qlearn_helpers import q_learning_update
+
+for kind in (int, float):
+    table = np.zeros((48, 4), dtype=kind)
+    q_learning_update(table, 36, 0, -1.0, 24, False, 0.7, 0.95)
+    print(f"{kind.__name__:5} table after one update up from the start: Q(36, up) = {table[36, 0]}")
+

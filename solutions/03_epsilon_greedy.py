@@ -79,3 +79,30 @@ for seed in range(1, 6):  # five more sets of cases, drawn from other seeds
 # %%
 # NBVAL_CHECK_OUTPUT
 print([round(decay_epsilon(e, 0.05, 1.0, 0.0005), 3) for e in (0, 1000, 5000)])
+
+# %% [markdown]
+# ## Why? (a question to answer in words)
+#
+# Keep epsilon at 1 throughout training: every action is random, and the agent never follows
+# its own table. Does Q-learning still learn the best path? Think about what its target looks
+# at (chapter 5 writes it out). Write your answer, then open the model answer.
+#
+# <details><summary>Model answer</summary>
+#
+# Yes, given enough episodes. Q-learning's target takes the *best* next value, whatever the
+# agent really does next. So what it learns does not depend on how it acts, only on which
+# moves it tries, and how often. Random actions try them all. This is what *off-policy* means
+# (chapter 7). The cost is time: random episodes are long and fall often, so training reward
+# stays poor throughout. The cell below trains with epsilon 1 for 500 and 2,000 episodes.
+#
+# </details>
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from qlearn_helpers import Config, evaluate_agent, make_env, train
+
+cliff = make_env("CliffWalking-v1")
+for n in (500, 2_000):
+    result = train(cliff, Config(n_training_episodes=n, max_epsilon=1.0, min_epsilon=1.0), progress=False)
+    print(f"epsilon 1 for {n:5,} episodes: mean training reward {result.episode_returns.mean():8.1f}, "
+          f"greedy evaluation {evaluate_agent(cliff, 99, 1, result.Qtable, ())[0]}")

@@ -1,0 +1,528 @@
+# %% [markdown]
+# [![Open In Colab](https://colab.research.google.com/assets/colab-badge.svg)](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/notebooks/04_values.ipynb)
+
+# %%
+# Set-up. In Google Colab this installs the course's helpers; Colab's own gymnasium, pygame and
+# ipywidgets 7 stay as they are (no restart needed). Elsewhere it does nothing.
+import sys
+
+if "google.colab" in sys.modules:
+    import subprocess
+
+    print("Installing the course's helpers (qlearn-course) from GitHub...", end=" ", flush=True)
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet",
+                    "qlearn-course @ git+https://github.com/qlearn-course/qlearn-course@main"], check=True)
+    print("done.")
+
+# %% [markdown]
+# # Chapter 4 — Returns, values and learning them from experience
+#
+# **In this chapter you will**
+# - Add up an episode's rewards into its return, with and without a discount.
+# - Write a policy as a table of probabilities, and tell a state's value from an action's.
+# - Compute a policy's exact values with the Bellman expectation equation, and see when they do not exist.
+# - Estimate the same values from episodes with Monte Carlo and with TD(0), against the exact ones.
+# - Read the backup diagrams of five methods, from Monte Carlo to Q-learning.
+#
+# The best route pays -1 thirteen times: its return is -13. Count each later reward 0.95 times
+# less than the one before, and it is -9.73. Chapter 2 printed that number as $Q^*(36, \text{up})$.
+# This chapter says where such numbers come from. Then it learns them from experience, in two
+# ways, and compares both with the truth.
+
+# %%
+import matplotlib.pyplot as plt
+import numpy as np
+
+from qlearn_helpers import QLearnError, make_env, transition_table
+from qlearn_helpers.course.diagrams import backup_diagrams
+from qlearn_helpers.course.oracle import bellman_q, value_iteration
+from qlearn_helpers.course.plots import (
+    plot_along,
+    plot_estimates,
+    plot_paths,
+    plot_prediction_errors,
+    plot_return,
+    plot_returns_histogram,
+    plot_sweeps,
+    plot_values,
+)
+from qlearn_helpers.course.prediction import (
+    cliff_walker,
+    evaluation_sweeps,
+    mc_prediction,
+    policy_evaluation,
+    prediction_errors,
+    soft_policy,
+    td0_prediction,
+)
+
+# %% [markdown]
+# ## The return, written out
+#
+# An episode pays rewards $r_1, r_2, r_3, \dots$. Its [*return*](glossary.ipynb#return) from
+# step $t$ on adds up the rewards still to come. Each one is
+# [*discounted*](glossary.ipynb#discount) by $\gamma$ once more than the one before:
+#
+# $$G_t = r_{t+1} + \gamma\, r_{t+2} + \gamma^2 r_{t+3} + \dots = r_{t+1} + \gamma\, G_{t+1}.$$
+#
+# The second form computes it backwards, from the end of the episode. Here is the best route,
+# 13 rewards of -1, at $\gamma = 0.95$ and at $\gamma = 1$ (no discount). Then a route that
+# first falls once, and walks the best route after that.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+route = [-1.0] * 13
+print("weights 0.95^k:", np.round(0.95 ** np.arange(13), 4))
+
+
+def returns(rewards, gamma):
+    """G_t for every step t, computed backwards: G_t = r + gamma * G_{t+1}."""
+    G, out = 0.0, []
+    for r in reversed(rewards):
+        G = r + gamma * G
+        out.append(G)
+    return out[::-1]
+
+
+for gamma in (0.95, 1.0):
+    print(f"gamma={gamma}: G_t =", np.round(returns(route, gamma), 3))
+print(f"one fall first: G_0 = {returns([-100.0] + route, 1.0)[0]:.2f} at gamma=1, "
+      f"{returns([-100.0] + route, 0.95)[0]:.2f} at gamma=0.95")
+
+# %%
+# Figure: The return still to come at each step of the 13-step path, from -13 down to -1 without a discount and from -9.73 with a discount of 0.95.
+fig, ax = plt.subplots(figsize=(8, 3.8), layout="constrained")
+plot_return(ax, route, (1.0, 0.95))
+plt.show()
+
+# %% [markdown]
+# With the fall first the return is -113 undiscounted, and -109.25 at $\gamma = 0.95$: chapter
+# 2's $Q^*(36, \text{right})$.
+#
+# Why discount at all? Two reasons. A reward now is worth more than the same reward later. And
+# the sum stays finite even for a walk that never ends: -1 forever is
+# $-1 / (1 - 0.95) = -20$ at $\gamma = 0.95$, but no number at all at $\gamma = 1$.
+#
+# ## A policy, as a table
+#
+# A [*policy*](glossary.ipynb#policy) $\pi$ gives each action a probability in each state,
+# $\pi(a \mid s)$. In code it is an array `policy[s, a]` whose rows sum to 1. This chapter
+# uses one policy throughout, the *walker*. It walks the top row: up to row 0, right along it,
+# down the last column. But with probability $\varepsilon = 0.1$ it takes a random action.
+#
+# The random moves make it interesting. Its episodes differ, and some fall. It still reaches
+# the goal in the end, every time. So its values are finite even at $\gamma = 1$, which we use
+# from here on. In the start state the walker goes up with probability
+# $1 - 0.1 + 0.1/4 = 0.925$.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+cliff = make_env("CliffWalking-v1")
+walker = cliff_walker(epsilon=0.1)
+print("policy shape:", walker.shape, "  policy[36] =", walker[36], "  rows sum to 1:",
+      bool(np.allclose(walker.sum(axis=1), 1)))
+
+# %% [markdown]
+# ## Two kinds of value
+#
+# - The [*state value*](glossary.ipynb#state-value) $V^\pi(s)$ is the expected return from
+#   state $s$, when $\pi$ chooses every action.
+# - The action value $Q^\pi(s, a)$ (chapter 2's [*Q-value*](glossary.ipynb#q-value)) takes
+#   action $a$ first, and follows $\pi$ after that.
+#
+# "Expected" means the average over everything that can happen: the random moves here, and the
+# slips on a slippery world. One is the policy's average of the other:
+# $V^\pi(s) = \sum_a \pi(a \mid s)\, Q^\pi(s, a)$.
+#
+# > **Theory: the [Bellman expectation equation](glossary.ipynb#bellman-expectation)**
+# > (Sutton & Barto, 2018, §3.5)
+# >
+# > A state is worth what its first move pays, plus what the next state is worth:
+# >
+# > $$V^\pi(s) = \sum_a \pi(a \mid s) \sum_{s'} p(s' \mid s, a)\,\big[r(s, a, s') + \gamma V^\pi(s')\big],$$
+# >
+# > Here $V^\pi(s') = 0$ after a terminal step. The inner sum is $Q^\pi(s, a)$.
+# > Chapter 5's Bellman *optimality* equation differs in one place: $\sum_a \pi(a \mid s)$
+# > becomes $\max_a$. That gives the best policy's values, $V^*$, instead of this policy's.
+#
+# ## Policy evaluation: the exact values
+#
+# On a small world with a known model we can solve the equation.
+# [*Policy evaluation*](glossary.ipynb#policy-evaluation) applies its right-hand side to every
+# state at once, again and again, starting from zero (Sutton & Barto, 2018, §4.1):
+#
+# ```text
+# Iterative policy evaluation
+# Input: policy π, the model p(s′, r | s, a), discount γ, tolerance θ
+# V(s) ← 0 for every state
+# repeat:
+#     for every state s:  V_new(s) ← Σ_a π(a|s) Σ_s′ p(s′|s,a) [r + γ V(s′)]   (V(s′) = 0 after a terminal step)
+#     stop if max_s |V_new(s) − V(s)| < θ
+#     V ← V_new
+# ```
+#
+# The package's `policy_evaluation` does this with $\theta = 10^{-10}$. The cell evaluates the
+# walker at $\gamma = 1$. It also checks the equation at the start, 36.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+V_walker = policy_evaluation(cliff, walker, discount_factor=1.0)
+Q_walker = bellman_q(transition_table(cliff), V_walker, 1.0)
+print(f"V(36) = {V_walker[36]:.3f}")
+print("Q(36, .) [up, right, down, left] =", np.round(Q_walker[36], 2))
+print(f"sum of pi(a|36) Q(36, a) = {walker[36] @ Q_walker[36]:.3f}")
+print(f"at gamma 0.95: V(36) = {policy_evaluation(cliff, walker, 0.95)[36]:.3f}")
+Q_star, _ = value_iteration(cliff, 1.0)
+print(f"the best policy at gamma 1: V*(36) = {Q_star[36].max():.0f}")
+
+# %% [markdown]
+# The walker's start is worth about -22.27 at $\gamma = 1$: its 17-step route plus what the
+# random moves cost. *Right*, into the cliff, is worth -122.27: -100, then the start again. The
+# best policy gets -13. The sweeps get there step by step.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+sweeps = evaluation_sweeps(cliff, walker, 1.0, 100)
+print("V_k(36) after sweeps 1, 2, 5, 10, 20, 50:", [round(float(sweeps[k, 36]), 2) for k in (1, 2, 5, 10, 20, 50)])
+settled = int(np.argmax(np.abs(np.diff(sweeps, axis=0)).max(axis=1) < 1e-10)) + 1
+print("the first sweep that moves no value by 1e-10:", settled)
+
+# %%
+# Figure: Policy evaluation's sweeps: V_k of the start, of state 12 and of state 35 against the sweep k, each rising to its dashed exact value within about 50 sweeps.
+fig, ax = plt.subplots(figsize=(8, 3.8), layout="constrained")
+plot_sweeps(ax, sweeps, {"start": 36, "row 1": 12, "above the goal": 35}, V_walker)
+plt.show()
+
+# %%
+# Figure: The walker's exact values V on the grid with its usual move as an arrow in each cell: about -22 at the start, rising to about -1 above the goal.
+fig, ax = plt.subplots(figsize=(11, 4), layout="constrained")
+plot_values(ax, V_walker, cliff, walker, title="V of the walker at γ = 1 (arrows: its usual move)")
+plt.show()
+
+# %% [markdown]
+# A policy that never ends an episode has no value at $\gamma = 1$. "Always up" pushes the top
+# wall forever and pays -1 a step. Policy evaluation then never settles, and says so. At
+# $\gamma = 0.95$ the same policy is worth exactly -20 everywhere on its way.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+always_up = soft_policy(np.zeros(48, dtype=int), 4, epsilon=0.0)
+try:
+    policy_evaluation(cliff, always_up, 1.0, max_iterations=10_000)
+except QLearnError as error:
+    print("gamma 1:", error)
+print("gamma 0.95: V of 36, 24, 12, 0 =", np.round(policy_evaluation(cliff, always_up, 0.95)[[36, 24, 12, 0]], 3))
+
+# %% [markdown]
+# ## Learning the values from episodes
+#
+# Policy evaluation needs the model, every next state and its probability. A learner usually
+# has no model: it only has the episodes it plays. Two ways to estimate $V^\pi$ from them:
+#
+# - [**Monte Carlo**](glossary.ipynb#monte-carlo) (MC) waits for the end of an episode. Then it
+#   moves $V(s)$ towards the return $G$ that really followed each state's first visit. With the
+#   step $1/n$, after $n$ visits, $V(s)$ is the plain average of those returns.
+# - [**TD(0)**](glossary.ipynb#td0) updates after every step. It does not wait for the real
+#   return: it uses the reward plus its current guess of the next state's value. Using a guess
+#   inside a target is called [*bootstrapping*](glossary.ipynb#bootstrapping).
+#
+# TD(0) as Sutton & Barto box it (2018, §6.1), written as `td0_prediction` computes it:
+#
+# ```text
+# Tabular TD(0) for estimating V^π
+# Input: policy π; step size α in (0, 1]; discount γ; step cap max_steps
+# V(s) ← 0 for every state
+# for each episode:
+#     S ← env.reset()
+#     up to max_steps times:
+#         A ← an action drawn from π(· | S)
+#         take A; observe R, S′, terminated, truncated
+#         target ← R if terminated else R + γ V(S′)      (a truncated step still bootstraps)
+#         V(S) ← V(S) + α (target − V(S))
+#         S ← S′
+#         if terminated or truncated: stop the episode
+# ```
+#
+# In one line: $V(S) \leftarrow V(S) + \alpha\,\big[R + \gamma V(S') - V(S)\big]$, with
+# $V(S')$ counted as 0 when the step terminated. The bracket is the
+# [*TD error*](glossary.ipynb#td-error): the difference between two guesses one step apart.
+# $R + \gamma V(S')$ is the [*TD target*](glossary.ipynb#td-target). Exercise 4 asks you to
+# write this loop.
+#
+# A [*backup diagram*](glossary.ipynb#backup-diagram) shows what one update reads. MC reads the
+# whole episode down to its end. TD(0) reads one step and the next state's guess. Chapters 5
+# and 7 learn $Q$ the same way, with three other targets.
+
+# %%
+# Figure: Backup diagrams of Monte Carlo, TD(0), SARSA, Expected SARSA and Q-learning: MC's chain runs to the end of the episode, TD(0) reads one step, Expected SARSA averages over the next actions and Q-learning takes their max.
+backup_diagrams()
+plt.show()
+
+# %% [markdown]
+# Both learners see exactly the same episodes here. They draw one action per step from the
+# same seeded `rng`, as `rng.choice(4, p=policy[state])` does. Here is one of those episodes.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+rng = np.random.default_rng(7)
+state, _ = cliff.reset(seed=0)
+path, total = [state], 0
+for step in range(1000):
+    state, reward, terminated, truncated, _ = cliff.step(int(rng.choice(4, p=walker[state])))
+    path.append(state)
+    total += reward
+    if terminated:
+        break
+print(f"{len(path) - 1} steps, return {total}")
+
+# %%
+# Figure: One episode of the walker drawn on the grid: up the left column, along the top row with a few random detours, and down the last column into the goal, 26 steps.
+fig, ax = plt.subplots(figsize=(11, 4), layout="constrained")
+plot_paths(ax, {f"one walker episode, return {total:g}": path}, cliff)
+ax.set_title("One episode of the walker")
+plt.show()
+
+# %% [markdown]
+# Episodes differ. Most return between -17 and -25, and a few fall and pay -100 more. Monte
+# Carlo averages exactly such returns.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+rng = np.random.default_rng(0)
+start_returns = []
+for episode in range(1000):
+    state, _ = cliff.reset()
+    total = 0
+    for step in range(1000):
+        state, reward, terminated, truncated, _ = cliff.step(int(rng.choice(4, p=walker[state])))
+        total += reward
+        if terminated:
+            break
+    start_returns.append(total)
+start_returns = np.array(start_returns)
+print(f"mean {start_returns.mean():.1f} (exact V: {V_walker[36]:.1f}), standard deviation "
+      f"{start_returns.std():.1f}, median {np.median(start_returns):.0f}, with a fall: "
+      f"{(start_returns <= -100).mean():.1%}")
+
+# %%
+# Figure: A histogram of 1,000 walker returns from the start on a log scale: most between -17 and -30, a small group near -120 where the episode fell once, mean about -22.
+fig, ax = plt.subplots(figsize=(8, 3.6), layout="constrained")
+plot_returns_histogram(ax, start_returns)
+plt.show()
+
+# %% [markdown]
+# ## Monte Carlo against TD(0)
+#
+# We let each learner see 1,000 episodes, from 10 seeds. After every episode we measure its
+# error: the root mean square of $V - V^\pi$ over the 17 cells of the walker's route.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+route_cells = [36, 24, 12, *range(12), 23, 35]
+settings = dict(discount_factor=1.0, max_steps=1000)
+curves = {
+    "Monte Carlo, average of returns": prediction_errors(
+        mc_prediction, lambda: make_env("CliffWalking-v1"), walker, V_walker, route_cells, 1000, range(10),
+        **settings),
+}
+for alpha in (0.1, 0.5):
+    curves[f"TD(0), α = {alpha}"] = prediction_errors(
+        td0_prediction, lambda: make_env("CliffWalking-v1"), walker, V_walker, route_cells, 1000,
+        range(10), learning_rate=alpha, **settings)
+print("mean RMS error after      10    100   1000 episodes")
+for label, errors in curves.items():
+    print(f"{label:32}", "  ".join(f"{errors[:, n - 1].mean():5.2f}" for n in (10, 100, 1000)))
+
+# %%
+# Figure: RMS error of the estimated values against episodes on a log scale, 10 seeds each: Monte Carlo falls fastest and lowest, TD(0) with step 0.5 drops early then levels off near 1.5, TD(0) with step 0.1 starts slowest.
+fig, ax = plt.subplots(figsize=(8, 4.2), layout="constrained")
+plot_prediction_errors(ax, curves)
+plt.show()
+
+# %% [markdown]
+# On this world Monte Carlo's mean error is the lowest at every point shown. TD(0) is *not*
+# faster here, though it beats constant-step MC on Sutton & Barto's random walk (Example 6.2).
+# Two reasons, both visible in the cells.
+#
+# - From a zero table at $\gamma = 1$, TD passes each -1 back only one cell per visit. MC sees
+#   the whole return at once. After one episode the difference is stark.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+first = {name: method(make_env("CliffWalking-v1"), walker, 1, rng=np.random.default_rng(0), **extra)
+         for name, method, extra in [("Monte Carlo", mc_prediction, settings),
+                                     ("TD(0), α = 0.1", td0_prediction, dict(learning_rate=0.1, **settings))]}
+print({name: round(float(V[36]), 2) for name, V in first.items()}, f"exact: {V_walker[36]:.2f}")
+
+# %%
+# Figure: Values along the walker's route after one episode: Monte Carlo's follow the exact values closely, TD(0)'s are all near -0.1, barely moved from zero.
+fig, ax = plt.subplots(figsize=(9, 3.8), layout="constrained")
+plot_along(ax, {"exact V": V_walker, **first}, route_cells, "After one episode: what each learner has taken in")
+plt.show()
+
+# %% [markdown]
+# - A fixed step size never stops listening to the latest sample. A fall costs -100, so each
+#   one jolts TD's values by about $-100\alpha$. With $\alpha = 0.5$ that keeps the error above
+#   1 through all 1,000 episodes. MC's averages keep shrinking.
+#
+# ## Where TD(0) really wins
+#
+# TD(0) learns *during* an episode, and from episodes that never end. Take "always up" at
+# $\gamma = 0.95$, cut at 99 steps. Its true values are -20. MC only sees returns cut short by the
+# cap. TD bootstraps at the cut, so its estimate is not biased by it.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+up_cells = [36, 24, 12, 0]
+td_up, mc_up = [], []
+td0_prediction(make_env("CliffWalking-v1"), always_up, 200, 0.1, 0.95, np.random.default_rng(0), 99,
+               snapshots=td_up)
+mc_prediction(make_env("CliffWalking-v1"), always_up, 200, 0.95, np.random.default_rng(0), 99, snapshots=mc_up)
+for n in (1, 200):
+    print(f"after {n:3} episodes: TD(0) {np.round(td_up[n - 1][up_cells], 3)}, MC {np.round(mc_up[n - 1][up_cells], 3)}")
+mc_undiscounted = mc_prediction(make_env("CliffWalking-v1"), always_up, 5, 1.0, np.random.default_rng(0), 99)
+print("MC at gamma 1, where no value exists:", mc_undiscounted[up_cells])
+
+# %%
+# Figure: Estimates of V(0) for always up over 200 episodes on a log scale: TD(0) climbs to the true -20, Monte Carlo stays at -19.85 from the first episode on, short of it because of the cap.
+fig, ax = plt.subplots(figsize=(8, 3.8), layout="constrained")
+plot_estimates(ax, {"TD(0), α = 0.1": np.array(td_up)[:, 0], "Monte Carlo": np.array(mc_up)[:, 0]}, -20.0, 0)
+plt.show()
+
+# %% [markdown]
+# After one episode MC is closer: TD has only just begun. But MC's numbers are wrong for good,
+# because the cap cut its returns. TD's reach -20.000. At $\gamma = 1$ MC reports the cap itself,
+# for a policy whose values do not exist.
+#
+# ## Recap
+#
+# - The return is $G_t = r_{t+1} + \gamma G_{t+1}$. The best route: -13 at $\gamma = 1$, -9.73 at
+#   $\gamma = 0.95$.
+# - $V^\pi(s)$: the expected return from $s$ under $\pi$. $Q^\pi(s, a)$: take $a$ first. $V^\pi$ is
+#   the $\pi$-weighted average of $Q^\pi$.
+# - Policy evaluation solves the Bellman expectation equation from the model. A policy that
+#   never ends has no value at $\gamma = 1$.
+# - MC waits for the return; TD(0) bootstraps after every step. On the walker MC is more accurate.
+#   TD learns during episodes and through a time limit.
+#
+# ## Try this
+#
+# 1. Predict first: with `cliff_walker(epsilon=0.2)`, is $V^\pi(36)$ worse or better than -22.27?
+#    Run `policy_evaluation`. Look for about -29.56.
+# 2. Walk the edge instead: `cliff_walker(0.1, "edge")` takes the 13-step path, with the same
+#    random moves. Predict $V^\pi(36)$ before you compute it. Look for about -45.80, far worse
+#    than the top row's -22.27. Why would a learner that counts its own random moves prefer the
+#    top row? (Chapter 7 comes back to this.)
+# 3. Add TD(0) with $\alpha = 0.05$ to the comparison. Look for it being slowest early, and
+#    closer than $\alpha = 0.5$ after 1,000 episodes.
+# 4. Evaluate "always up" at $\gamma = 0.99$ with `policy_evaluation`. Look for -100,
+#    $-1/(1 - 0.99)$.
+#
+# ## Check yourself
+
+# %%
+from qlearn_helpers.grading.quiz import quiz
+
+quiz("04_values")
+
+# %% [markdown]
+# <!-- answer key of quiz 04_values: written from qlearn_helpers/grading/quizzes/04_values.toml by the build -->
+# <details><summary><b>Reading without running the notebook?</b> Open this for the questions; each answer is folded under its question.</summary>
+#
+# **1. Predict: what is the return of the 13-step path, 13 rewards of -1, at γ = 0.95?**
+#
+# - (a) -0.54.
+# - (b) -9.73.
+# - (c) -13.00.
+# - (d) -12.35.
+#
+# <details><summary>Answer</summary>
+#
+# **(b) -9.73.** Each later reward counts 0.95 times less than the one before: -(1 + 0.95 + ... + 0.95¹²). The return cell prints it.
+#
+# - Not (a): That is only the last reward, discounted 12 times. The return adds all 13.
+# - Not (c): That is the return without a discount, γ = 1.
+# - Not (d): That is 0.95 × (-13), the discount applied once. It compounds: a reward k steps later counts 0.95^k.
+#
+# </details>
+#
+# **2. How do you get V^π(36) from the four values Q^π(36, a)?**
+#
+# - (a) Use the value of the action the agent took there last time.
+# - (b) Weight each by π(a|36) and add them up.
+# - (c) Take the largest of the four.
+# - (d) Take their plain mean, each counted once.
+#
+# <details><summary>Answer</summary>
+#
+# **(b) Weight each by π(a|36) and add them up.** The value is the policy's average, Σ_a π(a|s) Q^π(s, a). For the walker that gives -22.27, as the cell checks.
+#
+# - Not (a): That is one sample of what the policy does, not its expectation over all actions.
+# - Not (c): A max gives the best policy's value, V*, from Q*. The walker does not always take its best action.
+# - Not (d): That is the uniformly random policy's average. The walker goes up with probability 0.925, not 0.25.
+#
+# </details>
+#
+# **3. Why has the policy "always up" no value at γ = 1?**
+#
+# - (a) Its value is -99, the total of the 99 steps an episode may take.
+# - (b) It never falls, so its value is 0.
+# - (c) Its value is -20, as at γ = 0.95.
+# - (d) It pays -1 a step forever, so the sum never ends.
+#
+# <details><summary>Answer</summary>
+#
+# **(d) It pays -1 a step forever, so the sum never ends.** It pushes the top wall and never reaches the goal. The sum -1 - 1 - 1 - ... has no finite total, and policy evaluation never settles.
+#
+# - Not (a): The cap belongs to the loop, not to the world. MC reports -99 only because the cap cut its returns.
+# - Not (b): Not falling still costs -1 a step: every move on the cliff pays at least -1.
+# - Not (c): The -20 is -1 / (1 - 0.95): it needs the discount. At γ = 1 the same formula divides by 0.
+#
+# </details>
+#
+# **4. Predict: TD(0) with α = 0.1 and γ = 0.95 evaluates "always up" for 200 episodes cut at 99 steps. What is its V(0) then?**
+#
+# - (a) 0.00.
+# - (b) -20.00.
+# - (c) -19.85.
+# - (d) -99.00.
+#
+# <details><summary>Answer</summary>
+#
+# **(b) -20.00.** A truncated step still bootstraps from V(s'), so the cut costs TD nothing. It settles on the true value, as the cell prints.
+#
+# - Not (a): Every step pays -1, and TD updates after each one. So V(0) moves away from 0 at once.
+# - Not (c): That is Monte Carlo's estimate. It counts only the steps left before the cap, so it stays short of -20.
+# - Not (d): That is the undiscounted total of 99 steps. At γ = 0.95 the later steps count much less.
+#
+# </details>
+#
+# **5. Policy evaluation and value iteration use the same update with one change. Which?**
+#
+# - (a) Value iteration needs no model of the world.
+# - (b) Policy evaluation only works with a discount below 1.
+# - (c) Value iteration updates one state after every step of an episode, as TD(0) does.
+# - (d) The policy's average over actions becomes a max.
+#
+# <details><summary>Answer</summary>
+#
+# **(d) The policy's average over actions becomes a max.** Policy evaluation averages with π(a|s) and computes V^π. Value iteration takes the max, and computes V*.
+#
+# - Not (a): Both sum over p(s'|s, a), so both need the model. Learning without it is what MC and TD do.
+# - Not (b): The walker is evaluated at γ = 1 in this chapter. Only a policy that never ends needs a discount below 1.
+# - Not (c): Both sweep every state at once, from the model. Neither plays episodes.
+#
+# </details>
+#
+# </details>
+
+# %% [markdown]
+# ## Your turn
+#
+# Open [exercise 4 — TD(0) prediction](../exercises/04_values.ipynb)
+# ([in Colab](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/exercises/04_values.ipynb))
+# and write `td0_prediction`; its checker watches your loop and tells you what to fix. A worked
+# version is in `solutions/`, for afterwards.
+#
+# **Next:** [Chapter 5 — The update rule and the training loop](05_training.ipynb). Q-learning
+# is TD(0) for $Q$, with the next state's value replaced by its best action's.

@@ -254,7 +254,7 @@ plt.show()
 # the learner is stuck at -99. Its episode lengths show the difference.
 
 # %%
-# Figure: Episode lengths over 50 greedy training episodes for starts 0, -15 and -25: the first two shorten to the 13-step path after a few long episodes, the start of -25 hits the 99-step cap every time.
+# Figure: Episode lengths over 50 greedy training episodes for starts 0, -15 and -25: the first two shorten to the 13-step path within 50 episodes, the start of -25 hits the 99-step cap every time.
 fig, ax = plt.subplots(figsize=(8, 3.6), layout="constrained")
 plot_episode_lengths(ax, {k: lengths[k] for k in ("start 0", "start -15", "start -25")})
 plt.show()

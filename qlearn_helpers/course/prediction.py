@@ -94,6 +94,7 @@ def policy_evaluation(env: gym.Env, policy: np.ndarray, discount_factor: float, 
 
     Example:
         >>> from qlearn_helpers import make_env
+        >>> from qlearn_helpers.course.prediction import cliff_walker, policy_evaluation
         >>> V = policy_evaluation(make_env("CliffWalking-v1"), cliff_walker(0.0, "edge"), 1.0)
         >>> float(V[36])  # the 13-step path, without random moves
         -13.0

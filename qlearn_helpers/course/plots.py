@@ -198,3 +198,88 @@ def plot_sweep(ax: Axes, table: np.ndarray, alphas: Sequence[float], epsilons: S
                 color="black" if value > middle else "white")
     ax.figure.colorbar(image, ax=ax, label=label)
     return ax
+
+
+# --- chapter 11: the capstone's grade, its runs and its discounts
+
+OKABE_ITO = ("#0072B2", "#E69F00", "#009E73", "#CC79A7", "#56B4E9", "#D55E00", "#F0E442", "#000000")
+"""Okabe and Ito's colour-blind safe palette (blue, orange, green, purple, sky, vermilion, yellow, black)."""
+
+
+def plot_share_scale(ax: Axes, floor: float, best: float, marks: Mapping[str, float], pass_share: float,
+                     title: str) -> Axes:
+    """Returns on one line from the floor (a share of 0) to the best possible (1), with the pass zone shaded.
+
+    marks: {label: an exact return}; each is drawn where it falls, with its share. A return below
+    the floor (a random policy's, say) is drawn at the left edge, with its value in the label.
+    """
+    span = best - floor
+    ax.axvspan(100 * pass_share, 100, color=OKABE_ITO[2], alpha=0.25,
+               label=f"passes: {100 * pass_share:.0f} % or more")
+    ax.axhline(0, color="grey", lw=1)
+    for i, (label, value) in enumerate(marks.items()):
+        share = 100 * (value - floor) / span
+        shown = max(share, -5.0)
+        ax.plot(shown, 0, "o" if share >= -5 else "<", ms=9, color=OKABE_ITO[i % len(OKABE_ITO)],
+                label=f"{label}: return {value:.2f}, share {share:.1f} %")
+    ax.set(xlim=(-6, 104), ylim=(-1, 1), yticks=[], title=title,
+           xlabel=f"share of the best possible, % (0 = floor {floor:g}, 100 = best {best:.2f})")
+    ax.legend(loc="upper left", bbox_to_anchor=(0, -0.35), fontsize=9)
+    return ax
+
+
+def plot_run_shares(ax: Axes, groups: Mapping[str, Sequence[float]], pass_share: float, *,
+                    aimed: Mapping[str, float] | None = None, title: str = "") -> Axes:
+    """Each group's runs as dots (share of the best, %), its median as a bar, and the pass mark as a line.
+
+    aimed: {group: the share of the exact optimal table for that group's discount}, drawn as a cross.
+    """
+    rng = np.random.default_rng(0)  # a little sideways jitter, the same every time
+    for i, (label, shares) in enumerate(groups.items()):
+        shares = 100 * np.asarray(shares, dtype=float)
+        colour = OKABE_ITO[i % len(OKABE_ITO)]
+        ax.scatter(i + rng.uniform(-0.12, 0.12, len(shares)), shares, color=colour, alpha=0.8, s=30,
+                   label=f"{label}: {len(shares)} runs" if i == 0 else None)
+        ax.hlines(np.median(shares), i - 0.25, i + 0.25, color="black", lw=2,
+                  label="median run" if i == 0 else None)
+        if aimed and label in aimed:
+            ax.plot(i + 0.32, 100 * aimed[label], "X", color="black", ms=9,
+                    label="exact optimal table for its discount" if i == 0 else None)
+    ax.axhline(100 * pass_share, color=OKABE_ITO[5], ls="--", label=f"pass mark {100 * pass_share:.0f} %")
+    ax.set(xticks=range(len(groups)), xticklabels=list(groups), ylabel="share of the best possible, %",
+           title=title)
+    ax.grid(alpha=0.3, axis="y")
+    ax.legend(loc="lower left", fontsize=9)
+    return ax
+
+
+def plot_discount_shares(ax: Axes, discounts: Sequence[float], shares: Sequence[float], pass_share: float,
+                         title: str) -> Axes:
+    """The share of the exact optimal table for each discount, against the pass mark."""
+    x = np.arange(len(discounts))
+    ax.plot(x, 100 * np.asarray(shares, dtype=float), "o-", color=OKABE_ITO[0],
+            label="exact optimal table for the discount")
+    for xi, share in zip(x, shares):
+        ax.annotate(f"{100 * share:.1f}", (xi, 100 * share), textcoords="offset points", xytext=(0, 7),
+                    ha="center", fontsize=9)
+    ax.axhline(100 * pass_share, color=OKABE_ITO[5], ls="--", label=f"pass mark {100 * pass_share:.0f} %")
+    ax.set(xticks=x, xticklabels=[f"{g:g}" for g in discounts], xlabel="discount factor gamma",
+           ylabel="share of the best possible, %", title=title)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="lower right")
+    return ax
+
+
+def plot_runs(ax: Axes, returns: np.ndarray, shares: Sequence[float], window: int, title: str,
+              ylabel: str) -> Axes:
+    """Each run's training curve (a moving average of its returns), labelled with its graded share."""
+    for i, (run, share) in enumerate(zip(np.asarray(returns), shares)):
+        smooth = moving_average(run, window)
+        used = min(window, max(len(run), 1))
+        every = max(1, len(smooth) // MAX_CURVE_POINTS)
+        ax.plot((np.arange(len(smooth)) + used)[::every], smooth[::every],
+                color=OKABE_ITO[i % len(OKABE_ITO)], label=f"run {i + 1}: graded {100 * share:.1f} %")
+    ax.set(title=f"{title} (moving average, window {window})", xlabel="episode", ylabel=ylabel)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=9)
+    return ax

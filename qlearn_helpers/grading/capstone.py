@@ -1,135 +1,101 @@
-"""The capstone (chapter 11): your algorithm and hyperparameters on two harder worlds, graded exactly.
+"""The capstone (chapter 11): your recipe on two harder worlds, trained five times, graded exactly.
 
-A grade compares the exact expected return G of your greedy policy (`greedy_return`, no
-sampling) with the best return any policy can expect within the world's step cap, B, and
-with a floor F, the return of an episode that achieves nothing and runs out the clock:
+A grade compares the exact expected return G of a greedy policy (`greedy_return`, no sampling)
+with the best return any policy can expect within the world's step cap, B, and with a floor F,
+the return of an episode that achieves nothing and runs out the clock:
 
     share = (G - F) / (B - F)
 
-F is 0 on FrozenLake8x8 (never reaching the goal) and -200 on Taxi (200 steps at -1
-without a delivery). On Taxi a plain G / B would be meaningless around 0, and a random
-policy (-771 on Taxi, mostly for illegal pick-ups and drop-offs) as the zero would grade a
-policy that times out on one start in ten at 97 %. With F, a share of 95 % on Taxi allows
-about 10 reward points lost per episode: one start in twenty timing out.
+F is 0 on the slippery FrozenLake8x8 (never reaching the goal) and -200 on the rainy Taxi (200
+steps at -1 without a delivery). B is computed by dynamic programming over the steps left.
 
-B is computed by dynamic programming over the steps left: the best any policy can do in
-200 steps, even one that looks at the clock. A Q-table's greedy policy cannot, so on
-FrozenLake8x8 even the best table reaches about 98 % of B; the report shows what a
-perfectly learned table with your discount would reach.
+check_capstone(choose) runs choose() under a time limit and hands its plain choices (an
+algorithm's name and a Config's values) to a fresh Python process, capstone_worker. There the
+recipe trains RUNS times and every run is graded; the median run's share is the grade. Nothing
+the learner's code does in its own kernel reaches that process, and nothing is kept between
+checks, so a check that is stopped grades nothing. log_capstone measures a grade's recipe
+again the same way before it logs anything.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
+import json
+import os
+import subprocess
 import time
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
-from scipy import stats
 
 from ..algorithms import check_algorithm
 from ..config import Config
-from ..course.many_runs import train_many
-from ..course.oracle import best_return, greedy_return, timeout_share, value_iteration
+from ..course.many_runs import evaluate_many
+from ..course.oracle import best_return, greedy_return, value_iteration
 from ..errors import QLearnError, check_range
-from ..evaluation import evaluate_agent
-from ..training import TrainingResult, train
-from ..transitions import transition_table
-from ..worlds import find_env_id, make_env
+from ..timeouts import within
+from ..training import TrainingResult
+from .capstone_hints import Run, learning_hints, setting_hints
+from .capstone_worker import MAX_CHECK_SEED, launch, stop
+from .capstone_worlds import (  # noqa: F401 (CapstoneWorld, RUNS: the capstone's public names)
+    CAPSTONE_WORLDS,
+    EVAL_EPISODES,
+    PASS_SHARE,
+    RUNS,
+    CapstoneWorld,
+    capstone_env,
+    capstone_world,
+    percent,
+    share_of_best,
+)
 from .judging import ExerciseError
 
-PASS_SHARE = 0.95
-"""A share of the best possible at or above this passes."""
-EVAL_EPISODES = 1_000
-"""Greedy episodes of the sampled estimate, each reset with its own fixed seed."""
-SEED_BLOCK = 1_000_000
-"""check_capstone(seed=s) evaluates on reset seeds s * SEED_BLOCK, s * SEED_BLOCK + 1, ..."""
-RETRAIN_RUNS = 2
-"""check_capstone(seed=s), s > 0, also retrains your choices this many times, seeded by s; the
-median of your table's share and theirs must reach the pass mark too."""
-
-
-@dataclass(frozen=True)
-class CapstoneWorld:
-    """A capstone world: its id, the step cap it is graded within, and its floor."""
-
-    name: str
-    env_id: str
-    max_steps: int
-    """The world's own step cap (its TimeLimit): grades count at most this many steps."""
-    floor: float
-    """The return of an episode that achieves nothing and runs out the clock: a share of 0."""
-    floor_means: str
-    reached: Callable[[np.ndarray, np.ndarray, int], np.ndarray] = field(repr=False)
-    """reached(returns, lengths, max_steps): which training episodes reached the goal."""
-    goal: str = "the goal"
-
-
-CAPSTONE_WORLDS = {w.name: w for w in [
-    CapstoneWorld("FrozenLake8x8", "FrozenLake8x8-v1", 200, 0.0, "never reaching the goal",
-                  lambda returns, lengths, cap: returns > 0),
-    # A Taxi episode ends before the cap only by a delivery.
-    CapstoneWorld("Taxi", find_env_id("Taxi"), 200, -200.0,
-                  "200 steps at -1 without a delivery or a wrong pick-up or drop-off",
-                  lambda returns, lengths, cap: lengths < cap, goal="a delivery"),
-]}
-"""Name -> CapstoneWorld. FrozenLake8x8 is slippery (its default), as chapter 11 asks."""
-
-
-def capstone_world(config: Config) -> CapstoneWorld:
-    """The capstone world config trains on; QLearnError for any other env_id."""
-    for world in CAPSTONE_WORLDS.values():
-        if config.env_id == world.env_id:
-            return world
-    ids = ", ".join(w.env_id for w in CAPSTONE_WORLDS.values())
-    raise QLearnError(f"config.env_id must be one of the capstone's worlds, {ids}; got {config.env_id!r}")
-
-
-def percent(share: float) -> str:
-    """A share in per cent, rounded down: 99.96 % shows as 99.9 %, so 100.0 % means the best itself."""
-    return f"{math.floor(round(1000 * share, 6)) / 10:.1f} %"
-
-
-def share_of_best(value: float, world: CapstoneWorld, best: float) -> float:
-    """(value - floor) / (best - floor): 0 for running out the clock, 1 for the best possible."""
-    return (value - world.floor) / (best - world.floor)
+CHOOSE_SECONDS = 3.0
+"""Seconds choose() may take: it only returns choices, and trains nothing."""
+TIME_LIMIT = 60.0
+"""Seconds one check may take to train and grade its RUNS runs (the worked solution takes under 5)."""
+SCORE = "capstone/score"
+"""The run summary metric a class sorts its leaderboard by: the mean share over both worlds."""
 
 
 @dataclass(frozen=True, repr=False)
 class CapstoneGrade:
-    """One world's grade: exact returns, the sampled estimate beside them, and what held you back."""
+    """One world's grade: the graded table's exact return and share, the runs beside it, the hints."""
 
     world: str
     algorithm: str
     config: Config
     share: float
-    """(greedy_return - floor) / (best - floor) of your table."""
+    """The graded share: the median run's (check_capstone), or the table's (grade_capstone)."""
     greedy_return: float
-    """Exact expected return of your greedy policy within the step cap."""
+    """Exact expected return of the graded greedy policy within the step cap."""
     best: float
     """The most any policy can expect within the step cap."""
     floor: float
-    perfect_table: float
-    """greedy_return of the exact optimal table for your discount factor: your discount's ceiling."""
+    aimed: float
+    """greedy_return of the exact optimal table for your discount: what the agent aims for, not a cap."""
     estimate: float
-    """Mean return of EVAL_EPISODES greedy episodes on the fixed evaluation seeds."""
+    """Mean return of EVAL_EPISODES sampled greedy episodes of the graded table."""
     ci95: tuple[float, float]
-    eval_seeds: tuple[int, int]
-    """First and last reset seed of the evaluation."""
     hints: tuple[str, ...]
-    retrained: tuple[float, ...] = ()
-    """Shares of the tables retrained from your choices with other seeds (the hidden tests)."""
-    result: TrainingResult | None = None
-    """What training returned: the graded table and the training curves."""
+    passed: bool
+    pass_share: float = PASS_SHARE
+    """The pass mark the grade was made with (check_capstone: the fresh process's own)."""
+    runs: tuple[float, ...] = ()
+    """check_capstone: the share of each of its RUNS runs, in training order."""
+    hinted_run: int | None = None
+    """The run the hints describe (0-based): the median one if the check failed, else the worst."""
+    seed: int = 0
+    returns: np.ndarray | None = None
+    """Training returns, runs x episodes (check_capstone), or the one run's (grade_capstone)."""
+    lengths: np.ndarray | None = None
+    """Training episodes' lengths, in the same shape."""
+    Qtable: np.ndarray | None = None
+    """The graded table: the median run's, or the one handed to grade_capstone."""
     seconds: float | None = None
-    """How long check_capstone's training took, if it trained."""
-
-    @property
-    def passed(self) -> bool:
-        """Your table reaches the pass mark, and so do most of (it, the retrained tables): the median."""
-        return self.share >= PASS_SHARE and float(np.median((self.share, *self.retrained))) >= PASS_SHARE
+    """How long check_capstone took, its fresh process included."""
 
     def __repr__(self):
         return (f"CapstoneGrade({self.world}: {percent(self.share)} of the best possible, "
@@ -138,25 +104,32 @@ class CapstoneGrade:
     def report(self) -> str:
         """The grade as the checker prints it."""
         world, c = CAPSTONE_WORLDS[self.world], self.config
-        mark = "✓" if self.passed else "✗"
-        lines = [
-            f"{self.world} ({c.env_id}), {self.algorithm}, {c.n_training_episodes:,} episodes:",
-            f"  {mark} your policy reaches {percent(self.share)} of the best possible "
-            f"(pass mark {100 * PASS_SHARE:.0f} %)",
-            f"    exact expected return of your greedy policy {self.greedy_return:.4f}; best possible "
-            f"within {world.max_steps} steps {self.best:.4f}; floor {world.floor:g} ({world.floor_means})",
-            f"    a perfectly learned table with your discount {c.discount_factor} would reach "
-            f"{self.perfect_table:.4f} ({percent(share_of_best(self.perfect_table, world, self.best))})",
-            f"    sampled: {self.estimate:.4f} over {EVAL_EPISODES:,} greedy episodes on seeds "
-            f"{self.eval_seeds[0]}-{self.eval_seeds[1]}, 95 % CI [{self.ci95[0]:.4f}, {self.ci95[1]:.4f}]",
-        ]
-        if self.retrained:
-            median = float(np.median((self.share, *self.retrained)))
-            lines.append(f"    your choices retrained with {len(self.retrained)} other seeds reach "
-                         + " and ".join(percent(s) for s in self.retrained)
-                         + f"; the median with yours is {percent(median)}")
+        n = len(self.runs)
+        kind = "the median run reaches" if n else "your policy reaches"
+        rule = f": {n // 2 + 1} of {n} runs must reach it)" if n else ")"
+        lines = [f"{self.world} ({c.env_id}, {world.weather}), {self.algorithm}, "
+                 f"{c.n_training_episodes:,} episodes" + (f", trained {n} times:" if n else ":"),
+                 f"  {'✓' if self.passed else '✗'} {kind} {percent(self.share)} of the best possible "
+                 f"(pass mark {100 * self.pass_share:.0f} %" + rule]
+        reached = sum(s >= self.pass_share for s in self.runs)
+        if n:
+            lines.append(f"    the {n} runs: " + ", ".join(percent(s) for s in self.runs)
+                         + f" ({reached} of {n} at the pass mark)")
+        lines += [f"    exact expected return {self.greedy_return:.4f}; best possible within "
+                  f"{world.max_steps} steps {self.best:.4f}; floor {world.floor:g} ({world.floor_means})",
+                  f"    sampled: {self.estimate:.4f} over {EVAL_EPISODES:,} greedy episodes, "
+                  f"95 % CI [{self.ci95[0]:.4f}, {self.ci95[1]:.4f}]",
+                  f"    the exact optimal table for your discount {c.discount_factor} reaches "
+                  f"{self.aimed:.4f} ({percent(share_of_best(self.aimed, world, self.best))}): what the "
+                  "agent aims for, not a cap"]
+        if n:
+            lines.append(f"  the hidden test: this check again at other seeds, {n} new runs each")
+            if self.passed and reached < n:
+                lines.append(f"  ⚠ {n - reached} of {n} runs fell short: new runs may fall short more "
+                             "often, and fail the hidden test. Make the recipe more reliable")
         if self.hints:
-            lines.append("  what held you back:" if not self.passed else "  what would get you closer:")
+            which = f"run {self.hinted_run + 1} ({percent(self.runs[self.hinted_run])})" if n else "you"
+            lines.append(f"  what held {which} back:")
             lines += [f"    - {hint}" for hint in self.hints]
         elif not self.passed:
             lines.append("  nothing in your settings stands out: compare your training curve with "
@@ -164,133 +137,85 @@ class CapstoneGrade:
         return "\n".join(lines)
 
 
-def _reached(goal: str, n: int) -> str:
-    if n == 0:
-        return f"never reached {goal}"
-    return f"reached {goal} " + ("once" if n == 1 else f"only {n} times")
-
-
-def _setting_hints(world, config, result, perfect_share) -> list[str]:
-    """Hints about the settings themselves: discount, step cap, optimism, the epsilon schedule."""
-    hints = []
-    returns, lengths, eps = result.episode_returns, result.episode_lengths, result.epsilons
-    n = len(returns)
-    reached = world.reached(returns, lengths, config.max_steps)
-    capped = float(np.mean(lengths >= config.max_steps)) if n else 0.0
-    if perfect_share < PASS_SHARE:
-        hints.append(f"your discount caps you: even the exact optimal table for discount_factor="
-                     f"{config.discount_factor} reaches only {percent(perfect_share)} here. A discount "
-                     "below 1 makes a later success worth less, so its policy takes faster, riskier "
-                     "routes: try one closer to 1")
-    if config.max_steps < world.max_steps:
-        hints.append(f"you trained with max_steps={config.max_steps} while the world allows "
-                     f"{world.max_steps}: {100 * capped:.0f} % of your training episodes were cut short")
-    if config.initial_value > 0 and config.discount_factor == 1 and capped > 0.5:
-        hints.append(f"with an optimistic start ({config.initial_value}) and discount 1, a move that "
-                     "keeps you in place keeps its optimistic value for ever (target 0 + 1 * max Q(s')): "
-                     f"{100 * capped:.0f} % of your training episodes ran to the step cap. A discount "
-                     "just below 1 lets such values fall")
-    low = np.flatnonzero(eps < 0.1)
-    if n and config.initial_value <= 0 and low.size and eps[0] >= 0.1 and reached[:low[0]].sum() < 10:
-        k = int(low[0])
-        hints.append(f"epsilon decayed too fast: it was below 0.1 by episode {k:,}, and by then the "
-                     f"agent had {_reached(world.goal, int(reached[:k].sum()))}; after that it mostly "
-                     "repeats its greedy choice. Decay more slowly (a smaller decay_rate) or start "
-                     "optimistic (initial_value above the true values)")
-    elif n and reached.sum() < max(10, 0.01 * n):
-        hints.append(f"too few successes to learn from: the agent reached {world.goal} in "
-                     f"{int(reached.sum())} of {n:,} training episodes")
-    return hints
-
-
-def _trend(returns: np.ndarray) -> tuple[float, float, float]:
-    """A least-squares line through returns: its value at the first and last episode, and the
-    standard error of that rise (a 0/1 curve such as the lake's is noisy: a line over many
-    episodes tells a rise from luck where two short windows cannot)."""
-    fit = stats.linregress(np.arange(len(returns)), returns)
-    span = len(returns) - 1
-    return fit.intercept, fit.intercept + fit.slope * span, fit.stderr * span
-
-
-def _learning_hints(world, config, result, env, Qtable, Q_exact, share, perfect_share) -> list[str]:
-    """Hints about what training left unlearned: time-outs, a rising curve, a step size too large."""
-    hints = []
-    returns, eps = result.episode_returns, result.epsilons
-    n = len(returns)
-    timeouts = timeout_share(env, Qtable, world.max_steps)
-    perfect_timeouts = timeout_share(env, Q_exact, world.max_steps)
-    if timeouts > perfect_timeouts + 0.01:
-        hints.append(f"your greedy policy runs out the clock in {percent(timeouts)} of episodes, a "
-                     f"perfect table with your discount in {percent(perfect_timeouts)}: somewhere it goes "
-                     "round in circles or pushes against a wall, usually in states it saw too rarely to "
-                     "learn them. Train longer, or explore more")
-    if n >= 20:
-        start, end, error = _trend(returns[n // 2:])
-        calm = float(np.ptp(eps[n // 2:])) < 0.05  # else less exploring could explain the rise
-        if calm and error > 0 and end - start > 3 * error:
-            hints.append(f"too few episodes: your training reward was still rising at the end (a "
-                         f"straight line through the second half of training climbs from {start:.3f} "
-                         f"to {end:.3f} per episode, with epsilon nearly unchanged): train longer")
-        elif eps[-1] > 0.1 and config.decay_rate > 0:
-            hints.append(f"training stopped while epsilon was still {eps[-1]:.2f}: your decay was made "
-                         "for a longer run. Train longer, or decay faster")
-    prob = transition_table(env).prob
-    slippery = bool(((prob > 0) & (prob < 1)).any())
-    successes = world.reached(returns, result.episode_lengths, config.max_steps).sum()
-    if slippery and config.learning_rate >= 0.3 and successes >= 10 and share < perfect_share - 0.02:
-        hints.append(f"learning_rate={config.learning_rate} is high for a slippery world: each update "
-                     f"moves a value {100 * config.learning_rate:.0f} % of the way to the outcome of one "
-                     f"random slip, so values jump instead of settling. Your table reaches {percent(share)} "
-                     f"where a perfect one with your discount reaches {percent(perfect_share)}; a step of "
-                     "0.1 or less averages over many slips")
-    return hints
+def _check_result(result: TrainingResult, config: Config) -> None:
+    """QLearnError unless result is a whole, consistent train() run of config."""
+    if not isinstance(result, TrainingResult):
+        raise QLearnError("result must be what train(env, config, algorithm=...) returned, got "
+                          f"{type(result).__name__}")
+    check_algorithm(result.algorithm)
+    n = config.n_training_episodes
+    if result.interrupted:
+        raise QLearnError(f"result was stopped (Ctrl-C) after {len(result.episode_returns):,} of {n:,} "
+                          "episodes: an interrupted run is not graded; train it to the end")
+    series = {name: np.asarray(getattr(result, name)) for name in ("episode_returns", "episode_lengths",
+                                                                  "epsilons")}
+    if any(s.ndim != 1 or len(s) != n for s in series.values()):
+        sizes = ", ".join(f"{name} {s.size:,}" for name, s in series.items())
+        raise QLearnError(f"result must hold one value per episode of the Config ({n:,}) in each series; "
+                          f"got {sizes}: pass the Config you trained with, and train()'s own result")
+    lengths = series["episode_lengths"]
+    whole = np.issubdtype(lengths.dtype, np.integer)
+    if not (whole and lengths.min() >= 1 and lengths.max() <= config.max_steps):
+        raise QLearnError(f"result.episode_lengths must be whole numbers in [1, {config.max_steps}], "
+                          "as train() records them")
+    if np.asarray(result.training_error).size != lengths.sum():
+        raise QLearnError(f"result.training_error must hold one TD error per step ({lengths.sum():,}), "
+                          f"got {np.asarray(result.training_error).size:,}")
+    if not (np.isfinite(series["episode_returns"]).all() and np.isfinite(series["epsilons"]).all()):
+        raise QLearnError("result's returns and epsilons must be finite numbers")
 
 
 def grade_capstone(result: TrainingResult, config: Config, *, seed: int = 0) -> CapstoneGrade:
     """Grade a table trained by train(env, config, algorithm=...) on a capstone world (no printing).
 
     Args:
-        result: what train() returned; its Qtable is graded.
+        result: what train() returned, run to the end; its Qtable is graded.
         config: the Config it was trained with (its env_id says which world).
-        seed: 0 for the evaluation seeds everyone uses; another number draws another set.
+        seed: seeds the sampled estimate that stands beside the exact return.
 
     Returns:
-        A CapstoneGrade: share of the best possible, exact returns, sampled estimate, hints.
+        A CapstoneGrade of that one table. check_capstone grades a recipe instead: five runs.
     """
-    seed = check_range("seed", seed, 0, 4_000, integer=True)
+    seed = check_range("seed", seed, 0, MAX_CHECK_SEED, integer=True)
     if not isinstance(config, Config):
         raise QLearnError(f"config must be the Config you trained with, got {type(config).__name__}")
     world = capstone_world(config)
-    if not isinstance(result, TrainingResult):
-        raise QLearnError("result must be what train(env, config, algorithm=...) returned, got "
-                          f"{type(result).__name__}")
-    if not result.interrupted and len(result.episode_returns) != config.n_training_episodes:
-        raise QLearnError(f"pass the Config you trained with: it says n_training_episodes="
-                          f"{config.n_training_episodes:,}, the result has "
-                          f"{len(result.episode_returns):,} episodes")
-    env = make_env(world.env_id)
+    _check_result(result, config)
+    env, transitions = capstone_env(world)
     best = best_return(env, world.max_steps)
     value = greedy_return(env, result.Qtable, world.max_steps)
-    Q_exact, _ = value_iteration(env, config.discount_factor)
-    perfect = greedy_return(env, Q_exact, world.max_steps)
-    share, perfect_share = share_of_best(value, world, best), share_of_best(perfect, world, best)
-    seeds = list(range(seed * SEED_BLOCK, seed * SEED_BLOCK + EVAL_EPISODES))
-    mean, std = evaluate_agent(env, world.max_steps, EVAL_EPISODES, result.Qtable, seeds)
-    half = 1.96 * std / math.sqrt(EVAL_EPISODES)
-    hints = _setting_hints(world, config, result, perfect_share)
+    Q_aimed = value_iteration(env, config.discount_factor)[0]
+    aimed = greedy_return(env, Q_aimed, world.max_steps)
+    share, aimed_share = share_of_best(value, world, best), share_of_best(aimed, world, best)
+    sampled = evaluate_many(world.env_id, result.Qtable, EVAL_EPISODES, world.max_steps, seed=seed,
+                            **world.env_kwargs)[0]
+    half = 1.96 * float(sampled.std()) / np.sqrt(EVAL_EPISODES)
+    run = Run(np.asarray(result.episode_returns, float), np.asarray(result.episode_lengths),
+              np.asarray(result.epsilons, float), result.Qtable, share)
+    hints = setting_hints(world, config, run, aimed_share, PASS_SHARE)
     if share < PASS_SHARE:
-        hints += _learning_hints(world, config, result, env, result.Qtable, Q_exact, share, perfect_share)
-    env.close()
-    return CapstoneGrade(world.name, result.algorithm, config, share, value, best, world.floor, perfect,
-                         mean, (mean - half, mean + half), (seeds[0], seeds[-1]), tuple(hints),
-                         result=result)
+        hints += learning_hints(world, config, run, transitions, env, Q_aimed, aimed_share)
+    mean = float(sampled.mean())
+    return CapstoneGrade(world.name, result.algorithm, config, share, value, best, world.floor, aimed, mean,
+                         (mean - half, mean + half), tuple(hints), share >= PASS_SHARE, seed=seed,
+                         returns=run.returns, lengths=run.lengths, Qtable=result.Qtable)
+
+
+def _name(choose) -> str:
+    return getattr(choose, "__name__", "your function")
 
 
 def _choices(choose: Callable[[], tuple[str, Config]]) -> tuple[str, Config]:
-    """(algorithm, config) from the learner's function, or an ExerciseError that says what to fix."""
-    name = getattr(choose, "__name__", "your function")
+    """(algorithm, a plain Config) from the learner's function, or an ExerciseError that says what to fix."""
+    name = _name(choose)
+    if not callable(choose):
+        raise ExerciseError(f"pass your function itself, such as check_capstone(lake_choices); "
+                            f"got {choose!r}")
     try:
-        chosen = choose()
+        chosen = within(CHOOSE_SECONDS, choose)
+    except TimeoutError:
+        raise ExerciseError(f"{name}() did not return within {CHOOSE_SECONDS:g} s: it should only return "
+                            "your choices, (algorithm, Config(...)), and train nothing") from None
     except NotImplementedError:
         raise ExerciseError(f"{name} is not written yet: replace `raise NotImplementedError` with your "
                             "choices, run its cell, then run this check again.") from None
@@ -302,68 +227,163 @@ def _choices(choose: Callable[[], tuple[str, Config]]) -> tuple[str, Config]:
     algorithm, config = chosen
     try:
         check_algorithm(algorithm)
+        # Only the fields' values go on: a Config changed after it was made is validated again.
+        config = Config(**{f.name: getattr(config, f.name) for f in dataclasses.fields(Config)})
         capstone_world(config)
     except QLearnError as err:
         raise ExerciseError(f"{name}: {err}") from None
-    return algorithm, config
+    return str(algorithm), config
 
 
-_TRAINED: dict[tuple[str, Config], tuple[TrainingResult, float]] = {}
-"""(algorithm, config) -> (result, seconds): train() is reproducible, so the hidden test reuses it."""
+def _measure(requests: list[dict]) -> list[dict]:
+    """The workers' answers to the requests, each in a fresh process (all at once); QLearnError if none."""
+    processes, outputs = [], []
+    try:
+        processes += [launch(request) for request in requests]
+        deadline = time.monotonic() + TIME_LIMIT
+        outputs = [p.communicate(timeout=max(0.1, deadline - time.monotonic())) for p in processes]
+    except subprocess.TimeoutExpired:
+        raise QLearnError(f"training and grading your recipe {RUNS} times took longer than {TIME_LIMIT:g} s, "
+                          "the capstone's limit: train fewer episodes. Nothing was graded") from None
+    except OSError as err:
+        raise QLearnError(f"the capstone could not start its grading process ({err})") from None
+    except KeyboardInterrupt:
+        raise QLearnError("stopped (Ctrl-C) before the grade was ready: nothing was graded or kept. "
+                          "Run the check again") from None
+    finally:
+        for p in processes:
+            stop(p)
+    answers = []
+    for p, (out, err) in zip(processes, outputs):
+        try:
+            answer = json.loads(out.strip().splitlines()[-1])
+        except (IndexError, ValueError):
+            last = (err.strip().splitlines() or ["no message"])[-1]
+            raise QLearnError(f"the capstone's grading process stopped (exit code {p.returncode}): "
+                              f"{last}") from None
+        if "error" in answer:
+            raise QLearnError(answer["error"])
+        answers.append(answer)
+    return answers
 
 
-def _train(algorithm: str, config: Config) -> tuple[TrainingResult, float, bool]:
-    """(result, seconds it took, whether it was trained earlier) for these choices."""
-    earlier = (algorithm, config) in _TRAINED
-    if not earlier:
-        start = time.perf_counter()
-        result = train(make_env(config.env_id), config, progress=False, algorithm=algorithm)
-        _TRAINED[(algorithm, config)] = (result, time.perf_counter() - start)
-    result, seconds = _TRAINED[(algorithm, config)]
-    return dataclasses.replace(result, Qtable=result.Qtable.copy()), seconds, earlier
+def _request(algorithm: str, config: Config, seed: int) -> dict:
+    return {"world": capstone_world(config).name, "algorithm": algorithm, "config": config.to_dict(),
+            "seed": seed}
+
+
+def _grade(answer: dict, seconds: float | None = None) -> CapstoneGrade:
+    """A CapstoneGrade from a worker's answer."""
+    median = answer["median_run"]
+    return CapstoneGrade(
+        answer["world"], answer["algorithm"], Config(**answer["config"]), answer["shares"][median],
+        answer["greedy_returns"][median], answer["best"], answer["floor"], answer["aimed"],
+        answer["estimate"], tuple(answer["ci95"]), tuple(answer["hints"]), answer["passed"],
+        pass_share=answer["pass_share"], runs=tuple(answer["shares"]),
+        hinted_run=answer["hinted_run"] if answer["hints"] else None,
+        seed=answer["seed"], returns=np.array(answer["returns"]), lengths=np.array(answer["lengths"]),
+        Qtable=np.array(answer["Qtable"]), seconds=seconds)
+
+
+_PASSED: dict[str, CapstoneGrade] = {}
+"""Function name -> the grade of its last passing visible check: what grade_of shows, nothing more."""
+
+
+def grade_recipe(algorithm: str, config: Config, *, seed: int = 0) -> CapstoneGrade:
+    """Train a recipe RUNS times in a fresh process and grade every run (no printing, no pass or fail).
+
+    check_capstone grades the same way; the lesson uses this to show recipes that do not pass.
+    seed 0 trains the runs check_capstone(choose) trains; another seed, new runs.
+    """
+    seed = check_range("seed", seed, 0, MAX_CHECK_SEED, integer=True)
+    check_algorithm(algorithm)
+    if not isinstance(config, Config):
+        raise QLearnError(f"config must be a Config, e.g. Config(env_id='Taxi-v4', ...), got {config!r}")
+    start = time.perf_counter()
+    [answer] = _measure([_request(algorithm, config, seed)])
+    return _grade(answer, time.perf_counter() - start)
 
 
 def check_capstone(choose: Callable[[], tuple[str, Config]], *, seed: int = 0) -> CapstoneGrade:
-    """Train with your choices, print the grade of the table; ExerciseError below the pass mark.
+    """Train your recipe RUNS times, print its grade; ExerciseError unless the median run passes.
 
-    choose() returns (algorithm, config) for one capstone world (config.env_id says which);
-    the checker trains with train(make_env(config.env_id), config, algorithm=algorithm). With
-    seed 0 it grades that table on the evaluation seeds everyone uses. Another seed (the
-    graders' hidden tests) evaluates on other seeds and also retrains your choices
-    RETRAIN_RUNS times with train_many, seeded by it, and asks the median of the three shares
-    to pass as well: one unlucky seed does not fail a good recipe, and one lucky seed does not
-    pass a poor one.
+    choose() returns (algorithm, config) for one capstone world (config.env_id says which). In a
+    fresh process the checker trains RUNS runs of it (seed 0: the runs everyone's visible check
+    trains from config.seed; another seed, as the graders' hidden tests use, new runs) and grades
+    each run's greedy table exactly. At least RUNS // 2 + 1 of them must reach the pass mark: one
+    unlucky run does not fail a good recipe, and one lucky run does not pass a poor one.
     """
-    seed = check_range("seed", seed, 0, 4_000, integer=True)
+    seed = check_range("seed", seed, 0, MAX_CHECK_SEED, integer=True)
     algorithm, config = _choices(choose)
-    result, seconds, earlier = _train(algorithm, config)
-    print(f"trained {len(result.episode_returns):,} episodes ({result.episode_lengths.sum():,} steps) "
-          f"in {seconds:.1f} s" + (", earlier in this session: the same choices train the same table"
-                                    if earlier else ""))
-    grade = dataclasses.replace(grade_capstone(result, config, seed=seed), seconds=seconds)
-    if grade.share < PASS_SHARE:  # the hints say why; another run of the same choices would not help
-        print(grade.report())
-        raise ExerciseError(f"{grade.world}: your policy reaches {percent(grade.share)} of the best "
-                            f"possible, below the pass mark of {100 * PASS_SHARE:.0f} %; see what held "
-                            "you back above")
-    if seed:
-        world = CAPSTONE_WORLDS[grade.world]
-        env = make_env(world.env_id)
-        again = train_many(world.env_id, config, RETRAIN_RUNS, algorithm=algorithm, seed=seed)
-        shares = tuple(share_of_best(greedy_return(env, Q, world.max_steps), world, grade.best)
-                       for Q in again.Qtables)
-        grade = dataclasses.replace(grade, retrained=shares)
-        if not grade.passed:
-            print(grade.report())
-            raise ExerciseError(f"{grade.world}: your choices retrained with other seeds reach "
-                                f"{' and '.join(percent(s) for s in shares)}: your table passed by the "
-                                "luck of its seed, not by its settings")
+    name = _name(choose)
+    if seed == 0:
+        _PASSED.pop(name, None)
+    try:
+        grade = grade_recipe(algorithm, config, seed=seed)
+    except QLearnError as err:
+        raise ExerciseError(f"{name}: {err}") from None
+    steps = int(grade.lengths.sum())
+    print(f"trained your recipe {RUNS} times ({steps:,} steps) and graded it in {grade.seconds:.1f} s")
     print(grade.report())
+    if not grade.passed:
+        raise ExerciseError(f"{grade.world}: the median of your recipe's {RUNS} runs reaches "
+                            f"{percent(grade.share)} of the best possible, below the pass mark of "
+                            f"{100 * grade.pass_share:.0f} %; see what held it back above")
+    if seed == 0:
+        _PASSED[name] = grade
     return grade
 
 
-SCORE = "capstone/score"
-"""The run summary metric a class sorts its leaderboard by: the mean share over both worlds."""
+def grade_of(choose: Callable[[], tuple[str, Config]]) -> CapstoneGrade:
+    """The grade of choose's last passing check_capstone(choose); ExerciseError if there is none."""
+    name = _name(choose)
+    grade = _PASSED.get(name)
+    if grade is None:
+        raise ExerciseError(f"{name} has not passed check_capstone({name}) yet: its cell above says why")
+    if _choices(choose) != (grade.algorithm, grade.config):
+        raise ExerciseError(f"{name} has changed since it passed: run check_capstone({name}) again")
+    return grade
+
+
+def _grades_to_log(grades: object) -> list[CapstoneGrade]:
+    """grades as a list of check_capstone's grades, one per world, or QLearnError naming what is wrong."""
+    if isinstance(grades, (CapstoneGrade, dict, str, bytes)) or not isinstance(grades, Iterable):
+        raise QLearnError(f"grades must be a list of the grades check_capstone returned, one per world; "
+                          f"got a {type(grades).__name__}")
+    grades = list(grades)
+    for g in grades:
+        if not isinstance(g, CapstoneGrade):
+            raise QLearnError(f"grades must hold the grades check_capstone returned; got a "
+                              f"{type(g).__name__}")
+        if not (isinstance(g.config, Config) and isinstance(g.algorithm, str) and isinstance(g.seed, int)):
+            raise QLearnError("this grade is not one check_capstone made: its algorithm, config or seed "
+                              "is not what check_capstone records")
+        if not g.runs:
+            raise QLearnError(f"the {g.world} grade came from grade_capstone (one table you trained): "
+                              "log_capstone logs what check_capstone measured")
+        if not (len(g.runs) == RUNS and g.share == sorted(g.runs)[RUNS // 2]):
+            raise QLearnError(f"this {g.world} grade is not one check_capstone made: its share "
+                              f"{g.share!r} is not the median of its {RUNS} runs")
+    names = sorted(str(g.world) for g in grades)
+    if names != sorted(CAPSTONE_WORLDS):
+        raise QLearnError(f"log_capstone needs one grade per world, {', '.join(CAPSTONE_WORLDS)}; got "
+                          f"{', '.join(names) or 'none'}")
+    return grades
+
+
+def _check_names(project: object, entity: object, name: object, directory: object) -> None:
+    """QLearnError unless the W&B names are plain text W&B takes and directory is a folder (or None)."""
+    if not (isinstance(project, str) and 0 < len(project) <= 128 and not set(project) & set("/\\#?%:")):
+        raise QLearnError(f"project must be a W&B project name, 1 to 128 characters without / \\ # ? % :, "
+                          f"such as 'qlearn-capstone'; got {project!r}")
+    for label, value in (("entity", entity), ("name", name)):
+        if value is not None and not (isinstance(value, str) and value.strip()):
+            raise QLearnError(f"{label} must be None or a non-empty string, got {value!r}")
+    if directory is not None:
+        folder = Path(directory) if isinstance(directory, (str, os.PathLike)) else None
+        if folder is None or (folder.exists() and not folder.is_dir()):
+            raise QLearnError(f"directory must be a folder for the run's files (or None for this one); "
+                              f"got {directory!r}")
 
 
 def log_capstone(grades: Iterable[CapstoneGrade], mode: str = "offline", *,
@@ -371,25 +391,33 @@ def log_capstone(grades: Iterable[CapstoneGrade], mode: str = "offline", *,
                  directory: str | None = None) -> dict:
     """Log one grade per capstone world as one W&B run; returns the run's summary.
 
-    The summary metric SCORE ("capstone/score", the mean of the worlds' shares) is what a
-    class sharing one W&B project sorts by. mode: "offline" (default: nothing leaves the
-    machine until `wandb sync`), "online" (needs `wandb login`), "auto" or "disabled".
+    Only grades check_capstone made are logged: each recipe is measured again in a fresh process,
+    and a grade that differs from that measurement is refused. The summary metric SCORE
+    ("capstone/score", the mean of the worlds' shares) is what a class sharing one W&B project
+    sorts by. mode: "offline" (default: nothing leaves the machine until `wandb sync`), "online"
+    (needs `wandb login`), "auto" or "disabled".
     """
-    from ..command.tracking import start_run
+    from ..command.tracking import MODES, start_run
 
-    grades = list(grades)
-    names = sorted(g.world for g in grades)
-    if names != sorted(CAPSTONE_WORLDS):
-        raise QLearnError(f"log_capstone needs one grade per world, {', '.join(CAPSTONE_WORLDS)}; got "
-                          f"{', '.join(names) or 'none'}")
-    summary = {SCORE: float(np.mean([g.share for g in grades]))}
-    for g in grades:
-        low, high = g.ci95
-        summary.update({f"{g.world}/share": g.share, f"{g.world}/greedy_return": g.greedy_return,
-                        f"{g.world}/best": g.best, f"{g.world}/estimate": g.estimate,
-                        f"{g.world}/ci95_low": low, f"{g.world}/ci95_high": high,
-                        f"{g.world}/passed": g.passed})
-    config = {g.world: {"algorithm": g.algorithm, **g.config.to_dict()} for g in grades}
+    grades = _grades_to_log(grades)
+    if mode not in MODES:
+        raise QLearnError(f"wandb mode must be one of {', '.join(MODES)}, got {mode!r}")
+    _check_names(project, entity, name, directory)
+    answers = _measure([_request(g.algorithm, g.config, g.seed) for g in grades])
+    measured = [_grade(a) for a in answers]
+    for g, m in zip(grades, measured):
+        if (g.algorithm, g.config, tuple(g.runs), g.share) != (m.algorithm, m.config, m.runs, m.share):
+            raise QLearnError(f"this {g.world} grade is not one check_capstone made: its recipe's runs reach "
+                              f"{', '.join(map(percent, m.runs))}, the grade says "
+                              f"{', '.join(map(percent, g.runs))}")
+    summary = {SCORE: float(np.mean([m.share for m in measured]))}
+    for m in measured:
+        summary.update({f"{m.world}/share": m.share, f"{m.world}/greedy_return": m.greedy_return,
+                        f"{m.world}/best": m.best, f"{m.world}/estimate": m.estimate,
+                        f"{m.world}/ci95_low": m.ci95[0], f"{m.world}/ci95_high": m.ci95[1],
+                        f"{m.world}/runs": list(m.runs), f"{m.world}/passed": m.passed})
+    config = {m.world: {"algorithm": m.algorithm, "seed_of_check": m.seed, **m.config.to_dict()}
+              for m in measured}
     run = start_run(config, mode, project=project, directory=directory, name=name, entity=entity,
                     job_type="capstone")
     try:

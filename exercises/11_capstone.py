@@ -17,40 +17,37 @@ if "google.colab" in sys.modules:
 # %% [markdown]
 # # Exercise 11 — The capstone
 #
-# Two worlds, your choices. For the slippery 8 × 8 FrozenLake (`FrozenLake8x8-v1`) and for
-# Taxi, write a function that returns an algorithm (one of `ALGORITHMS`) and a `Config` with
-# every hyperparameter you choose. `check_capstone(your_function)` trains with them,
-# `train(make_env(config.env_id), config, algorithm=algorithm)`, prints how long that took,
-# and grades the greedy policy of the table:
+# Two worlds, your choices: the slippery 8 × 8 lake (`FrozenLake8x8-v1`) and Taxi in the rain
+# (`Taxi-v4`, made with `is_rainy=True` by the grader). For each, write a function that returns
+# an algorithm (one of `ALGORITHMS`) and a `Config` with every setting you choose.
 #
-# - **exactly**: its expected return (`greedy_return`, no sampling) as a share of the best any
-#   policy can do within the world's 200-step cap, measured from a floor (0 on the lake,
-#   -200 on Taxi: chapter 11 explains why);
-# - **by sampling**, beside it: 1,000 greedy episodes on fixed reset seeds, the same for
-#   everyone, with a 95 % confidence interval.
+# `check_capstone(your_function)` grades your **recipe**, in a fresh Python process:
 #
-# 95 % of the best possible passes. Below that, the checker says what held you back, from
-# your own settings and training. The graders' hidden test runs the check on two other sets
-# of evaluation seeds, and each time also retrains your choices twice with other seeds: the
-# median of the three shares (yours and the two retrained) must pass too. A table that passed
-# by the luck of its seed does not; one unlucky retrained seed does not fail a good recipe.
+# - it trains the recipe five times, with seeds that come from `config.seed`;
+# - it grades each run's greedy table exactly: its expected return as a share of the best any
+#   policy can do within 200 steps, measured from a floor (chapter 11 explains both);
+# - the median run is the grade, and 95 % passes: at least three of the five runs must reach it.
 #
-# Chapter 11 shows what the best possible is, what a table can reach with each discount, and
-# what held a first attempt back. Everything you learned in chapters 3 to 8 counts here.
+# The report lists the five runs. When one falls short, it warns you and says what held that
+# run back. The graders' hidden test runs the same check twice more, with five new runs each.
+# So a recipe that passes here only by luck can fail there: make it reliable.
+#
+# Your function should only return its choices; the checker stops one that has not returned
+# within 3 s. One check may take at most 60 s to train and grade its five runs.
 
 # %%
 import matplotlib.pyplot as plt
 
 from qlearn_helpers import ALGORITHMS, Config
-from qlearn_helpers.course.plots import plot_moving_average
-from qlearn_helpers.grading.capstone import CAPSTONE_WORLDS, check_capstone, log_capstone
+from qlearn_helpers.course.plots import plot_runs
+from qlearn_helpers.grading.capstone import CAPSTONE_WORLDS, check_capstone, grade_of, log_capstone
 
 print("algorithms:", ", ".join(ALGORITHMS))
-print("worlds:", ", ".join(world.env_id for world in CAPSTONE_WORLDS.values()))
+print("worlds:", ", ".join(f"{world.env_id} ({world.weather})" for world in CAPSTONE_WORLDS.values()))
 
 
 # %% [markdown]
-# ## FrozenLake8x8, slippery
+# ## The slippery lake
 #
 # `lake_choices()` returns `(algorithm, config)`, the config with `env_id="FrozenLake8x8-v1"`
 # and `max_steps=200`.
@@ -66,29 +63,26 @@ def lake_choices():
 lake_grade = check_capstone(lake_choices)
 
 # %% [markdown]
-# These settings train for about 13 s on the machine that ran this notebook (the first line
-# above says how long yours took): 12,000 episodes, about 1.2 million steps. The hidden test's
-# four retrained runs take a few seconds more, with `train_many`.
-#
-# The grade keeps what training returned, `lake_grade.result`, with its curves:
+# The check printed how long it took, and the share of each run. Here are the five runs'
+# training curves, each labelled with its grade:
 
 # %%
-fig, ax = plt.subplots(figsize=(7, 3.5), layout="constrained")
-plot_moving_average(ax, lake_grade.result.episode_returns, 500, "FrozenLake8x8 while training",
-                    "share of episodes reaching the goal", "episode")
+# Figure: The training curves of the five runs of your lake recipe, each labelled with its graded share.
+fig, ax = plt.subplots(figsize=(8, 4), layout="constrained")
+plot_runs(ax, grade_of(lake_choices).returns, grade_of(lake_choices).runs, 250,
+          "FrozenLake8x8: your recipe's five runs", "share of episodes reaching the goal")
 plt.show()
 
 
 # %% [markdown]
-# ## Taxi
+# ## Taxi in the rain
 #
 # `taxi_choices()` returns `(algorithm, config)`, the config with
-# `env_id=CAPSTONE_WORLDS["Taxi"].env_id` (Taxi-v3 or Taxi-v4, whichever this Gymnasium has;
-# printed above) and `max_steps=200`.
+# `env_id=CAPSTONE_WORLDS["Taxi"].env_id` (`Taxi-v4`) and `max_steps=200`.
 
 # %%
 def taxi_choices():
-    """The algorithm and hyperparameters for Taxi."""
+    """The algorithm and hyperparameters for the rainy Taxi-v4."""
     # YOUR CODE HERE
     raise NotImplementedError()
 
@@ -96,23 +90,41 @@ def taxi_choices():
 # %%
 taxi_grade = check_capstone(taxi_choices)
 
+# %%
+# Figure: The training curves of the five runs of your Taxi recipe, each labelled with its graded share.
+fig, ax = plt.subplots(figsize=(8, 4), layout="constrained")
+plot_runs(ax, grade_of(taxi_choices).returns, grade_of(taxi_choices).runs, 100,
+          "Rainy Taxi: your recipe's five runs", "reward per episode")
+plt.show()
+
 # %% [markdown]
-# Taxi's 3,000 episodes train in about 1 s: its trips are short and its moves certain.
+# ## Why?
+#
+# Why does the check train your recipe five times, instead of grading one table?
+#
+# <details><summary>A model answer</summary>
+#
+# One table depends on the luck of its seed. In chapter 11, one recipe's five runs reached
+# anything from 0 % to 96.1 %. One lucky seed would have passed it, and one unlucky seed would
+# fail a good recipe. The median of five runs grades the recipe itself. The hidden test's new
+# runs then behave like the ones you saw, so its result is no surprise.
+#
+# </details>
 #
 # ## Your place on the leaderboard
 #
 # `log_capstone` writes both grades as one W&B run whose summary holds `capstone/score`, the
-# mean of your two shares. It runs **offline** unless you ask otherwise: nothing leaves your
-# machine, and nothing waits for a login. To join your class's leaderboard, once you have run
-# `wandb login` (in Colab: added your W&B API key as a secret named `WANDB_API_KEY`, the key
-# icon in the left bar), call it with `mode="online"`, your class's project and team, and your
-# name (chapter 11 says how the class sorts the runs):
+# mean of your two shares. It trains both recipes once more in a fresh process, and logs only
+# what that gives. It runs **offline** unless you ask otherwise: nothing leaves your machine,
+# and nothing waits for a login. To join your class's leaderboard, run `wandb login` once (in
+# Colab: add your W&B API key as a secret named `WANDB_API_KEY`). Then pass `mode="online"`,
+# your class's project and team, and your name (chapter 11 says how the class sorts the runs):
 #
 # ```python
-# log_capstone([lake_grade, taxi_grade], mode="online", project="qlearn-capstone",
-#              entity="<your class's W&B team>", name="<your name>")
+# log_capstone([grade_of(lake_choices), grade_of(taxi_choices)], mode="online",
+#              project="qlearn-capstone", entity="<your class's W&B team>", name="<your name>")
 # ```
 
 # %%
-summary = log_capstone([lake_grade, taxi_grade], mode="offline", directory="runs")
+summary = log_capstone([grade_of(lake_choices), grade_of(taxi_choices)], mode="offline", directory="runs")
 print(f"capstone/score = {summary['capstone/score']:.4f}")

@@ -18,16 +18,16 @@ if "google.colab" in sys.modules:
 # # Chapter 11 — The capstone: on your own, graded against the best possible
 #
 # **In this chapter you will**
-# - Meet the capstone's two worlds, the slippery 8 × 8 FrozenLake and Taxi, and what the best possible is on each.
-# - Learn how your policy is graded: its exact expected return as a share of the best any policy can do within the step cap.
-# - See why Taxi's share is measured from a floor, and not from zero or from a random policy.
-# - Read the grade of a first attempt, with what held it back, and see what the graders' hidden test adds.
-# - Put your result on a class leaderboard in Weights & Biases, offline until you choose otherwise.
+# - Meet the capstone's two worlds: the slippery 8 × 8 lake and Taxi in the rain.
+# - Learn how a policy is graded: its exact return as a share of the best possible.
+# - See what the discount really does to the lake's grade, with a counterexample.
+# - See why the check trains your recipe five times, and what the hidden test adds.
+# - Read the reports of first attempts, and the hints they give.
 
 # %%
-import time
+import matplotlib.pyplot as plt
 
-from qlearn_helpers import make_env, train
+from qlearn_helpers import Config, make_env, transition_table
 from qlearn_helpers.course.oracle import (
     best_return,
     greedy_return,
@@ -35,244 +35,329 @@ from qlearn_helpers.course.oracle import (
     timeout_share,
     value_iteration,
 )
+from qlearn_helpers.course.plots import (
+    plot_check_flow,
+    plot_discount_shares,
+    plot_q_table,
+    plot_run_shares,
+    plot_runs,
+    plot_share_scale,
+    plot_steps_left,
+)
 from qlearn_helpers.grading.capstone import (
     CAPSTONE_WORLDS,
     PASS_SHARE,
-    SCORE,
-    grade_capstone,
-    log_capstone,
+    RUNS,
+    grade_recipe,
     percent,
     share_of_best,
 )
+from qlearn_helpers.grading.capstone_train import train_runs
 from qlearn_helpers.worlds import WORLDS
+
+LAKE, TAXI = CAPSTONE_WORLDS["FrozenLake8x8"], CAPSTONE_WORLDS["Taxi"]
+lake = make_env(LAKE.env_id, **LAKE.env_kwargs)
+taxi = make_env(TAXI.env_id, **TAXI.env_kwargs)
 
 # %% [markdown]
 # ## Two harder worlds
 #
-# - **FrozenLake8x8-v1**, slippery as it comes: 64 cells, the goal in the far corner, ten holes,
-#   and every move goes where you meant only a third of the time (chapter 8's 4 × 4 lake,
-#   bigger). Reward 1 at the goal, 0 everywhere else.
-# - **Taxi** (chapter 8): 500 states, -1 a step, +20 for a delivery, -10 for a wrong pick-up
-#   or drop-off.
+# Now you choose everything: the algorithm and every setting of a `Config`. Two worlds grade
+# your choices.
 #
-# Both stop an episode after 200 steps (their own time limit), and every grade counts at most
-# those 200 steps.
+# - **The slippery lake**, `FrozenLake8x8-v1`: 64 cells, ten holes, the goal in the far corner.
+#   A move goes where you meant only one time in three. Reward 1 at the goal, else 0.
+# - **Taxi in the rain**, `Taxi-v4` with `is_rainy=True`: chapter 8's Taxi, but a move goes
+#   where you meant only four times in five.
+#
+# Both stop an episode after 200 steps, and every grade counts at most those 200.
 
 # %%
 # NBVAL_CHECK_OUTPUT
-lake = make_env("FrozenLake8x8-v1", render_mode="ansi")
-lake.reset(seed=0)
-print(lake.render().replace("\x1b[41m", "").replace("\x1b[0m", ""))  # S start, F ice, H hole, G goal
-for world in CAPSTONE_WORLDS.values():
-    env = make_env(world.env_id)
-    print(f"{world.name:14} {world.env_id:17} states {env.observation_space.n:3}  actions "
-          f"{env.action_space.n}  step cap {env.spec.max_episode_steps}  reward_threshold "
-          f"{env.spec.reward_threshold}")
+shown = make_env(LAKE.env_id, render_mode="ansi", **LAKE.env_kwargs)
+shown.reset(seed=0)
+print(shown.render().replace("\x1b[41m", "").replace("\x1b[0m", ""))  # S start, F ice, H hole, G goal
+row, col, passenger, destination = taxi.unwrapped.decode(328)
+print(f"Taxi at row {row}, column {col}, moving north in the rain:")
+for p, s2, reward, _ in taxi.unwrapped.P[328][1]:
+    print(f"  probability {p:.1f}: to row {taxi.unwrapped.decode(s2)[0]}, column "
+          f"{taxi.unwrapped.decode(s2)[1]}, reward {reward}")
 
 # %% [markdown]
+# In the rain the cab goes north with probability 0.8. Otherwise it slides east, or bumps into
+# a wall and stays put.
+#
 # ## The best possible, exactly
 #
-# The worlds are small and their models are known, so the best is not a guess. `best_return`
-# works backwards over the steps left, the way value iteration does (chapter 5), but with the
-# clock in it: $V_k(s) = \max_a \sum_{s'} p(s' \mid s, a)\,[r + V_{k-1}(s')]$, $V_0 = 0$, up
-# to $k = 200$. $V_{200}$ at the start is the most any policy can expect within 200 steps
-# (without discount, as the grade counts it), even a policy that looks at the clock.
+# Both models are known, so the best score is computed, not guessed. `best_return` works
+# backwards over the steps left, as value iteration does (chapter 5), but with a clock.
 #
-# A Q-table cannot look at the clock: its greedy policy does the same in a cell at step 3 and
-# at step 190. So we also ask what the *exact* optimal table for a discount $\gamma$ (value
-# iteration) reaches, with `greedy_return` (chapters 3 and 8): a perfectly learned table with that
-# discount can do no better.
+# $$V_k(s) = \max_a \sum_{s'} p(s' \mid s, a)\,\bigl[r + V_{k-1}(s')\bigr], \qquad V_0 = 0.$$
+#
+# So $V_{200}$ at the start is the most any policy can expect within 200 steps, without a
+# discount. Why does the clock matter? With few steps left, a long safe route comes too late.
+# Then a short risky route is the better bet.
 
 # %%
 # NBVAL_CHECK_OUTPUT
-best = {name: best_return(make_env(w.env_id), w.max_steps) for name, w in CAPSTONE_WORLDS.items()}
-for name, world in CAPSTONE_WORLDS.items():
-    env = make_env(world.env_id)
-    print(f"{name}: the best possible within {world.max_steps} steps is {best[name]:.4f}")
-    for gamma in (0.9, 0.95, 0.99, 0.995, 0.997, 1.0):
-        Q_gamma = value_iteration(env, gamma)[0]
-        table = greedy_return(env, Q_gamma, world.max_steps)
-        print(f"   exact optimal table for discount {gamma:<5}: {table:8.4f}  "
-              f"= {percent(share_of_best(table, world, best[name])):>7} of the best possible; runs out "
-              f"the clock in {percent(timeout_share(env, Q_gamma, world.max_steps)):>6} of episodes")
+best = {"lake": best_return(lake, 200), "taxi": best_return(taxi, 200)}
+random = {"lake": random_return(lake, 200), "taxi": random_return(taxi, 200)}
+for name in best:
+    print(f"{name}: best possible within 200 steps {best[name]:8.4f}; random policy {random[name]:9.4f}")
 
 # %% [markdown]
-# On Taxi every discount gives the best possible: trips are short, and the shortest one is
-# best whatever the discount. On the lake the discount matters a great deal. A discount below
-# 1 makes a success that comes later worth less, so the policy it defines takes faster, riskier
-# routes past the holes: 0.95 reaches only 80.8 %. Slightly below 1 is best here, 0.995
-# (97.8 %), even better than 1 itself (96.9 %), which is content to be slow and so more often
-# runs out the 200 steps. (Shares are rounded down, so only the best itself shows 100.0 %.)
-# No table we know of gets past about 98 %: that is the price of not seeing the clock. Note
-# `reward_threshold`, 0.85 on the lake: the best possible is above it, but not by much.
+# The best policy reaches the lake's goal 91.3 % of the time; a random walk, about once in 500.
 #
-# > **Theory: why the grade uses the exact return** (chapter 8)
+# A Q-table cannot see the clock: it makes the same move in a cell at step 3 and at step 190.
+# The exact optimal table for a discount $\gamma$, from value iteration, is one such table.
+# Here are its moves for $\gamma = 0.995$:
+
+# %%
+# Figure: The 8 by 8 lake with its ten holes and the goal marked, each cell coloured by its best value, with arrows showing the greedy moves of the exact optimal table for discount 0.995.
+Q_best_table = value_iteration(lake, 0.995)[0]
+fig, ax = plt.subplots(figsize=(7, 6), layout="constrained")
+plot_q_table(Q_best_table, lake, ax=ax,
+             title="FrozenLake8x8: holes (H), goal (G), moves of the exact optimal table, γ = 0.995")
+plt.show()
+
+# %% [markdown]
+# Look at the cells beside the holes. The arrows often point away from the hole, not towards
+# the goal. A slip goes sideways, never backwards, so a move away from a hole cannot fall in.
+#
+# Now give the episode fewer steps. Look at the gap between the best possible and this table.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+allowed = range(1, 201)
+by_steps = {"the best possible, which sees the clock": [best_return(lake, k) for k in allowed],
+            "exact optimal table, γ = 0.995": [greedy_return(lake, Q_best_table, k) for k in allowed]}
+for k in (50, 200):
+    print(f"{k} steps: " + "; ".join(f"{label} {values[k - 1]:.3f}" for label, values in by_steps.items()))
+
+# %%
+# Figure: The lake's best possible return and the return of the exact optimal table for discount 0.995, for episodes allowed 1 to 200 steps; the table falls short most where few steps are allowed.
+fig, ax = plt.subplots(figsize=(7, 3.8), layout="constrained")
+plot_steps_left(ax, by_steps, "FrozenLake8x8: a table cannot see the clock", "expected return (chance of the goal)")
+plt.show()
+
+# %% [markdown]
+# With 50 steps, the best policy reaches the goal 22.8 % of the time and the table 16.4 %.
+# With 200 steps the gap is small: 0.894 is 97.8 % of 0.913.
+#
+# ## The grade: a share between floor and best
+#
+# > **The grade.** Take your greedy policy's exact expected return $G$ (`greedy_return`, no
+# > sampling). Take the best possible $B$, and a floor $F$:
 # >
-# > A sampled mean over 1,000 episodes still wanders by about ±0.02 on the lake (a 95 %
-# > interval), more than the difference between a good table and a very good one. The exact
-# > expected return of your greedy policy, `greedy_return`, has no sampling noise at all, so
-# > the grade uses it; the sampled estimate on fixed seeds stands beside it as a check that
-# > the two agree.
+# > $$\text{share} = \frac{G - F}{B - F}$$
+# >
+# > The floor is the return of an episode that achieves nothing and runs out the clock. On
+# > the lake $F = 0$: it never reaches the goal. On Taxi $F = -200$: 200 steps at -1 and no
+# > delivery. A [share](glossary.ipynb#share-of-best) of 0 never succeeds; 1 is as good as
+# > any policy can be. **95 % passes.**
 #
-# ## A share that means something on both worlds
-#
-# The grade is a [share of the best possible](glossary.ipynb#share-of-best), measured from a
-# floor $F$:
-#
-# $$\text{share} = \frac{G - F}{B - F}$$
-#
-# with $G$ your greedy policy's exact return and $B$ the best possible. The floor is the
-# return of an episode that achieves nothing and runs out the clock: on the lake $F = 0$
-# (never reaching the goal), on Taxi $F = -200$ (200 steps at -1, no delivery, no illegal
-# move). A share of 0 is "never succeeds", 1 is "as good as any policy can be".
-#
-# Why not simply $G / B$? On Taxi returns are often negative, and $G / B$ then says nothing
-# useful. Why not measure from a random policy, as many benchmarks do? Taxi's random policy is
-# dreadful (-771: it tries illegal pick-ups and drop-offs all the time), and against it a
-# policy that often fails its passenger still looks excellent. A Taxi table trained too
-# briefly shows all three:
+# Here is a Taxi policy on that scale: Config's default settings, trained for 1,000 episodes in
+# the rain.
 
 # %%
 # NBVAL_CHECK_OUTPUT
-taxi_world = CAPSTONE_WORLDS["Taxi"]
-taxi = make_env(taxi_world.env_id)
-brief = WORLDS["Taxi"].config.replace(env_id=taxi_world.env_id, n_training_episodes=600, seed=1)
-brief_result = train(taxi, brief, progress=False)
-G, B, R = greedy_return(taxi, brief_result.Qtable, 200), best["Taxi"], random_return(taxi, 200)
-print(f"after 600 episodes: exact return {G:.2f}, best possible {B:.2f}, random policy {R:.2f}")
-print(f"runs out the clock in {percent(timeout_share(taxi, brief_result.Qtable, 200))} of episodes")
-print(f"share from the floor -200 (the grade): {percent(share_of_best(G, taxi_world, B)):>8}")
-print(f"G / B:                                  {percent(G / B):>8}")
-print(f"share from the random policy:           {percent((G - R) / (B - R)):>8}")
+defaults = Config(env_id=TAXI.env_id, n_training_episodes=1_000, max_steps=200)
+defaults_grade = grade_recipe("q_learning", defaults)
+G = defaults_grade.greedy_return
+print(f"exact return of the median run: {G:.2f}; share {percent(defaults_grade.share)}; "
+      f"pass mark {percent(PASS_SHARE)}")
+print(f"measured from the random policy instead: {percent((G - random['taxi']) / (best['taxi'] - random['taxi']))}")
+
+# %%
+# Figure: A line from the Taxi floor of -200 to the best possible of 3.95, with the pass zone above 95 percent shaded, the default settings' table near the middle and the random policy off the left end.
+fig, ax = plt.subplots(figsize=(8, 2.6), layout="constrained")
+plot_share_scale(ax, TAXI.floor, best["taxi"],
+                 {"random policy": random["taxi"], "Config's defaults, 1,000 episodes": G,
+                  "the best possible": best["taxi"]},
+                 PASS_SHARE, "Rainy Taxi: where a policy's exact return falls between floor and best")
+plt.show()
 
 # %% [markdown]
-# Measured from the random policy, this table would pass comfortably, although in about one
-# episode in 13 it never delivers the passenger. $G / B$ calls it -100 %. From the floor
-# it gets 92.3 %, short of the pass mark, and the number has a plain meaning: an episode that
-# times out scores -200 instead of about +8, so if the other episodes are perfect, the share
-# is the share of episodes that do *not* time out. The pass mark of 95 % allows one start in
-# twenty to fail. On the lake the floor is 0, so there the share is simply $G / B$.
+# This table scores 56.2 %, far from the pass mark. An episode that times out scores about
+# -200 instead of about +4. So 95 % allows about one start in twenty to fail.
 #
-# ## A first attempt, graded
+# <details><summary>Going deeper: why a floor, and not zero or a random policy?</summary>
 #
-# `grade_capstone(result, config)` grades what `train(env, config, algorithm=...)` returned.
-# The exercise's `check_capstone(choices)` takes a function that returns your algorithm and
-# `Config`, trains with them itself, prints the same report and fails below the pass mark.
-# Here is a natural first attempt: chapter 8's settings for the slippery 4 × 4 lake, moved to
-# the 8 × 8 one.
-
-# %%
-first_try = WORLDS["FrozenLake, slippery"].config.replace(env_id="FrozenLake8x8-v1", max_steps=200)
-print(first_try)
-start = time.perf_counter()
-first_result = train(make_env(first_try.env_id), first_try, progress=False)
-seconds = time.perf_counter() - start
-steps = int(first_result.episode_lengths.sum())
-print(f"trained {steps:,} steps in {seconds:.1f} s: {steps / seconds:,.0f} steps a second")
+# Most Taxi returns are negative, so $G / B$ says nothing useful. Taxi's random policy is
+# dreadful: -772.5, from illegal pick-ups and drop-offs at -10 each. Measured from it, the
+# table above would score 88.5 %, as printed. The floor counts real failures instead.
+#
+# </details>
+#
+# <details><summary>Going deeper: why the exact return, and not a sampled mean?</summary>
+#
+# A mean of 1,000 sampled lake episodes still wanders by about ±0.02: its 95 %
+# [confidence interval](glossary.ipynb#confidence-interval). That is as large as the gap
+# between a good table and a very good one. `greedy_return` has no such noise. The report
+# prints a sampled mean beside it, as a check.
+#
+# </details>
+#
+# ## What the discount does to the lake's grade
+#
+# The [discount](glossary.ipynb#discount) $\gamma$ decides what your agent aims for. With
+# $\gamma < 1$ a later success is worth less, so the agent prefers quick, risky routes. The
+# grade does not care when a success comes, within 200 steps. Each discount's exact optimal
+# table scores:
 
 # %%
 # NBVAL_CHECK_OUTPUT
-first_grade = grade_capstone(first_result, first_try)
+discounts = [0.9, 0.95, 0.99, 0.995, 0.997, 0.999, 1.0]
+aimed, timeouts = {}, {}
+for g in discounts:
+    Q_gamma = value_iteration(lake, g)[0]
+    aimed[g] = share_of_best(greedy_return(lake, Q_gamma, 200), LAKE, best["lake"])
+    timeouts[g] = timeout_share(lake, Q_gamma, 200)
+    print(f"γ {g:<5}: {percent(aimed[g]):>6} of the best; runs out of steps in {percent(timeouts[g]):>6} of episodes")
+
+# %%
+# Figure: The share of the best possible reached by the exact optimal table for each discount from 0.9 to 1 on the lake, rising from 80.8 to a peak of 97.8 percent at 0.995, with the 95 percent pass mark as a dashed line.
+fig, ax = plt.subplots(figsize=(7, 3.8), layout="constrained")
+plot_discount_shares(ax, discounts, list(aimed.values()), PASS_SHARE,
+                     "FrozenLake8x8: what each discount's exact optimal table reaches")
+plt.show()
+
+# %% [markdown]
+# With $\gamma = 0.95$ the table reaches only 80.8 %. It rarely runs out of steps (1.2 %), so it
+# loses by falling in: risky shortcuts. With 0.995 it reaches 97.8 %. Even 1 does worse, 96.9 %.
+# Content to be slow, it runs out of steps in 11.4 % of episodes, against 6.8 %.
+#
+# Is a discount's exact optimal table a ceiling, then? **No.** It is what the agent aims for,
+# not a cap. A learned table is never exactly the optimal one. Its small errors can pick
+# moves that the 200-step grade likes better. Below, a table learned with $\gamma = 0.99$
+# beats the 94.4 % of the exact table for 0.99.
+#
+# ## How the check grades a recipe
+#
+# One table depends on the luck of its seed. So `check_capstone` grades your **recipe**:
+#
+# 1. Your function returns an algorithm and a `Config`.
+# 2. A fresh Python process trains that recipe five times, with seeds from `config.seed`.
+# 3. It grades each run's greedy table exactly.
+# 4. The median run is the grade: three of the five runs must reach 95 %.
+#
+# The fresh process gets only your plain choices. Nothing else in your notebook can change
+# the grade. The graders' **hidden test** runs the same check twice more, with new runs. When
+# a run falls short, the report warns you and explains that run. `grade_recipe` does the same
+# work without passing or failing; the next cells use it.
+#
+# ## First attempts, graded
+#
+# A natural first attempt moves chapter 8's settings from the small slippery lake to the big one:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+first_try = WORLDS["FrozenLake, slippery"].config.replace(env_id=LAKE.env_id, max_steps=200)
+first_grade = grade_recipe("q_learning", first_try)
 print(first_grade.report())
 
 # %% [markdown]
-# Every line of the report comes from this attempt's own numbers. Its greedy policy never
-# reaches the goal at all: random exploration on the big lake finds the goal about once in 500
-# episodes (the random policy's exact return is the chance of a success, printed below), and
-# epsilon had fallen below 0.1 before the agent had found it even once. From then on a table
-# of zeros mostly repeats the same move. And even a perfect table with its discount, 0.99,
-# would fall short of the pass mark.
+# Every line comes from these five runs. In run 3, epsilon fell below 0.1 by episode 2,398,
+# before it had found the goal once. A table of zeros then repeats one move, against a wall.
+#
+# So let epsilon decay five times more slowly, over 20,000 episodes:
 
 # %%
 # NBVAL_CHECK_OUTPUT
-lake_env = make_env("FrozenLake8x8-v1")
-print(f"a random policy reaches the goal within 200 steps with probability "
-      f"{random_return(lake_env, 200):.4f}")
-print(f"pass mark: {percent(PASS_SHARE)} of the best possible")
+slower = first_try.replace(n_training_episodes=20_000, decay_rate=0.0002, min_epsilon=0.05, seed=6)
+slower_grade = grade_recipe("q_learning", slower)
+print(slower_grade.report())
 
 # %% [markdown]
-# The same report for the brief Taxi table above:
+# Two runs now reach 96.1 % and 95.7 %. That is above the 94.4 % of the exact optimal table
+# for $\gamma = 0.99$: the counterexample. Yet two runs never found the goal. Their training
+# curves stay at zero:
+
+# %%
+# Figure: The training curves of the slower recipe's five runs on the lake: three rise to about 60 percent of episodes reaching the goal, two stay at zero.
+fig, ax = plt.subplots(figsize=(8, 4), layout="constrained")
+plot_runs(ax, slower_grade.returns, slower_grade.runs, 500, "FrozenLake8x8: the slower recipe's five runs",
+          "share of episodes reaching the goal")
+plt.show()
+
+# %% [markdown]
+# The median run reaches 93.5 %, so this recipe fails. One lucky seed would have hidden that.
+# Here is the whole check, with this recipe's numbers:
+
+# %%
+# Figure: A diagram of the check: your function's choices go to a fresh Python process, which trains five runs, grades each exactly, and passes the recipe only if the median run reaches 95 percent.
+fig, ax = plt.subplots(figsize=(10, 2.8), layout="constrained")
+plot_check_flow(ax, slower_grade.runs, PASS_SHARE)
+plt.show()
+
+# %%
+# Figure: The five runs of each recipe as dots on a share axis, with each median as a bar, the 95 percent pass mark dashed and a cross at 94.4 percent for the exact optimal table of discount 0.99.
+fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
+plot_run_shares(ax, {"first attempt": first_grade.runs, "slower decay": slower_grade.runs}, PASS_SHARE,
+                aimed={"first attempt": aimed[0.99], "slower decay": aimed[0.99]},
+                title=f"FrozenLake8x8, discount 0.99: {RUNS} runs of each recipe")
+plt.show()
+
+# %% [markdown]
+# ## Why Taxi is rainy
+#
+# Dry Taxi cannot tell a tuned recipe from none: Config's defaults for 1,000 episodes solve it.
 
 # %%
 # NBVAL_CHECK_OUTPUT
-brief_grade = grade_capstone(brief_result, brief)
-print(brief_grade.report())
-
-# %% [markdown]
-# ## The graders' hidden test
-#
-# `check_capstone(choices)` grades the table your choices train, on the evaluation seeds
-# everyone uses. The graders' copy also runs `check_capstone(choices, seed=1)` and
-# `check_capstone(choices, seed=2)`: other evaluation seeds, and each **retrains your choices**
-# (your algorithm and your `Config`) twice more with other seeds, with `train_many`. At each
-# seed the median of the three shares, yours and the two retrained ones, must reach the pass
-# mark too. One unlucky seed does not fail a good recipe,
-# and settings that reached the pass mark only by the luck of their seed fail there.
-#
-# ## What you choose
-#
-# Everything in a `Config`, and the algorithm. Chapters 3 to 8 measured what each knob does;
-# the numbers above say where to look first:
-#
-# - **the discount**: the table of exact optimal tables above;
-# - **exploration**: random moves find the big lake's goal about once in 500 episodes;
-#   chapter 3 showed another way to make an agent try things (optimistic starting values);
-# - **the step size** on a slippery world, where one slip should not overwrite what many steps
-#   taught (chapters 7 and 8);
-# - **the number of episodes**, and how long that takes: the first attempt printed how many
-#   steps a second `train` runs, and an episode on the lake can take up to 200 of them.
-#
-# ## A class leaderboard on W&B
-#
-# `log_capstone([lake_grade, taxi_grade])` (the grades `check_capstone` returns) writes both
-# grades as one W&B run. Its summary holds
-# `capstone/score`, the mean of the two shares, and each world's share, exact return, sampled
-# estimate and interval; its config holds each world's algorithm and hyperparameters. By
-# default it runs **offline**: nothing leaves the machine and nothing waits for a login. The
-# first attempts above, logged offline:
+dry = make_env(TAXI.env_id)
+dry_best = best_return(dry, 200)
+dry_runs = train_runs(transition_table(dry), defaults, RUNS, "q_learning", seed=defaults.seed)
+dry_shares = [share_of_best(greedy_return(dry, Q, 200), TAXI, dry_best) for Q in dry_runs.Qtables]
+print("dry Taxi, Config's defaults:  ", ", ".join(map(percent, dry_shares)))
+print("rainy Taxi, Config's defaults:", ", ".join(map(percent, defaults_grade.runs)))
+print("what held the rainy median run back:")
+print("\n".join(f"  - {hint}" for hint in defaults_grade.hints))
 
 # %%
-summary = log_capstone([first_grade, brief_grade], mode="offline", directory="runs")
-print(f"{SCORE} = {summary[SCORE]:.4f}")
-print(", ".join(sorted(summary)))
+# Figure: The five runs of Config's default settings on dry Taxi, all near 100 percent, and on rainy Taxi, spread between about 38 and 75 percent, against the 95 percent pass mark.
+fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
+plot_run_shares(ax, {"dry Taxi": dry_shares, "rainy Taxi": defaults_grade.runs}, PASS_SHARE,
+                title="Taxi, Config's defaults for 1,000 episodes: five runs each")
+plt.show()
 
 # %% [markdown]
-# To share one leaderboard:
+# Dry, all five runs score 99.6 % or more. In the rain none passes: 37.8 % to 74.5 %. The
+# hints say why. A step of 0.7 moves a value most of the way to one slide's outcome. Values
+# jump, and the greedy policy goes round in circles. The worked solution shows a rainy recipe
+# that passes.
 #
-# 1. The teacher creates a W&B team for the class and a project in it, say `qlearn-capstone`,
-#    and invites the learners.
-# 2. Each learner runs `wandb login` once (in Colab: adds the W&B API key as a secret named
-#    `WANDB_API_KEY`, the key icon in the left bar), then, in the exercise,
-#    `log_capstone(grades, mode="online", project="qlearn-capstone", entity="<team>",
-#    name="<your name>")`. An offline run can be uploaded later with the `wandb sync ...`
-#    line W&B prints, or `wandb sync runs/wandb/offline-run-*`.
-# 3. In the project's **Runs** table, open **Columns**, show `capstone/score`, and sort by it:
-#    that is the leaderboard. In code: `wandb.Api().runs("<team>/qlearn-capstone",
-#    order="-summary_metrics.capstone/score")` lists the runs best first.
+# <details><summary>Going deeper: a class leaderboard on W&B</summary>
+#
+# `log_capstone` writes both grades as one Weights & Biases run. Its summary holds
+# `capstone/score`, the mean share. It retrains each recipe first, and refuses a grade that
+# differs. It runs **offline** unless asked otherwise.
+#
+# 1. The teacher makes a W&B team and a project, say `qlearn-capstone`.
+# 2. Each learner runs `wandb login` once (in Colab: a secret named `WANDB_API_KEY`), then:
+#
+#    ```python
+#    log_capstone([grade_of(lake_choices), grade_of(taxi_choices)], mode="online",
+#                 project="qlearn-capstone", entity="<team>", name="<your name>")
+#    ```
+#
+# 3. In the project's **Runs** table, sort by the column `capstone/score`: the leaderboard.
+#
+# </details>
 #
 # ## Recap
 #
-# - The best possible within the step cap is computed exactly; a Q-table's greedy policy
-#   cannot see the clock and tops out a little below it on the lake.
-# - The grade is the share of the way from the floor (running out the clock) to the best
-#   possible, computed from the exact return; the sampled estimate stands beside it.
-# - The report's hints come from your own settings and training curve.
-# - The hidden test retrains your choices: design a recipe, not a lucky seed.
+# - The best possible within 200 steps is computed exactly, clock and all.
+# - The grade is the share of the way from the floor to the best possible.
+# - The discount sets what the agent aims for; its exact optimal table is no ceiling.
+# - The check trains your recipe five times, and the median run must reach 95 %.
 #
 # ## Try this
 #
-# 1. Train and grade `first_try.replace(discount_factor=0.997)`, as the first attempt above.
-#    Look at the line "a perfectly learned table with your discount": the discount no longer
-#    caps you (97.4 %). Yet the grade is still 0.0 %: the other hint, epsilon decayed too fast,
-#    still holds.
-# 2. Grade the exact optimal table itself (`import dataclasses` first):
-#    `grade_capstone(dataclasses.replace(first_result, Qtable=value_iteration(lake_env,
-#    0.995)[0]), first_try.replace(discount_factor=0.995))`. Look at its share, 97.8 %: the most
-#    a table reaches here. (The hints about training still describe `first_result`'s curve,
-#    whose table you swapped out.)
-# 3. Train the brief Taxi table for 3,000 episodes instead of 600
-#    (`brief.replace(n_training_episodes=3_000)`). Look for the time-outs disappearing from the
-#    report, and the grade rising to 99.9 %.
+# 1. Predict first: will `first_try.replace(discount_factor=0.995)` pass? Grade it with
+#    `grade_recipe`, and look at the runs and the hints.
+# 2. Grade `slower` with `seed=1`, as a hidden test would. Look at how the five runs move.
+# 3. Grade Config's defaults on the rainy Taxi with 5,000 episodes. Look at which hints stay.
 #
 # ## Check yourself
 
@@ -285,78 +370,88 @@ quiz("11_capstone")
 # <!-- answer key of quiz 11_capstone: written from qlearn_helpers/grading/quizzes/11_capstone.toml by the build -->
 # <details><summary><b>Reading without running the notebook?</b> Open this for the questions; each answer is folded under its question.</summary>
 #
-# **1. On FrozenLake8x8 the best possible within 200 steps is 0.913, yet no Q-table we know of reaches more than about 98 % of it. Why?**
+# **1. On the lake, the best possible within 200 steps beats every Q-table's greedy policy. Why?**
 #
-# - (a) The evaluation seeds are unlucky.
-# - (b) The best policy may act differently with few steps left; a table's greedy policy does the same in a cell whatever the clock says.
-# - (c) Value iteration is inexact on slippery worlds.
+# - (a) Value iteration is inexact on slippery worlds.
+# - (b) The evaluation seeds used for the grade happen to be unlucky for tables.
+# - (c) A Q-table cannot store a value above 1 here.
+# - (d) The best policy may change its move as the clock runs down.
 #
 # <details><summary>Answer</summary>
 #
-# **(b) The best policy may act differently with few steps left; a table's greedy policy does the same in a cell whatever the clock says.** best_return works backwards over the steps left; a table has one action per cell.
+# **(d) The best policy may change its move as the clock runs down.** With few steps left, a risky short route pays; a table keeps one move per cell.
 #
-# - Not (a): The grade uses the exact return, with no seeds at all.
-# - Not (c): It is exact for the model; it works with expected values.
+# - Not (a): It is exact: it weighs every slip by its probability.
+# - Not (b): The grade is exact: no seeds are involved.
+# - Not (c): A table stores any number; it just cannot see the clock.
 #
 # </details>
 #
-# **2. A Taxi policy runs out the clock on one passenger in ten. Why not measure its share from a random policy?**
+# **2. Your discount is 0.99, and its exact optimal table reaches 94.4 % on the lake. Can a table learned with 0.99 pass at 95 %?**
 #
-# - (a) The random policy is so bad (-771) that this policy would still score about 97 %.
-# - (b) A random policy has no exact return.
-# - (c) Because random policies are not allowed in Taxi.
+# - (a) Only with Double Q-learning, whose values are not biased upwards.
+# - (b) Only after a million episodes, once the table has fully converged.
+# - (c) Yes: a learned table is not the exact one, and may do better.
+# - (d) No: 94.4 % is a ceiling; no table learned with a discount of 0.99 can reach more than that.
 #
 # <details><summary>Answer</summary>
 #
-# **(a) The random policy is so bad (-771) that this policy would still score about 97 %.** Most of the random policy's loss is illegal moves; against it nearly anything looks good.
+# **(c) Yes: a learned table is not the exact one, and may do better.** The slower recipe's runs reach 96.1 % and 95.7 %: an aim, not a cap.
 #
-# - Not (b): It has one: random_return computes it, -771 within 200 steps.
-# - Not (c): They are; they just make a poor zero.
+# - Not (a): The chapter's counterexample is plain Q-learning.
+# - Not (b): Fully converged, it would be the exact table: 94.4 %.
+# - Not (d): That table maximises the discounted return, not the graded share.
 #
 # </details>
 #
-# **3. Your discount is 0.95 on FrozenLake8x8. What happens with more training?**
+# **3. Predict the grade: a recipe's five runs reach 97 %, 96 %, 94 %, 0 % and 95.5 %. What does check_capstone report?**
 #
-# - (a) The grade cannot pass: even the exact optimal table for 0.95 reaches only about 81 %.
-# - (b) It passes once the table has converged.
-# - (c) Nothing changes the grade but the seed.
+# - (a) 95.5 %, the median run: it passes.
+# - (b) 76.5 %, the mean of the runs: it fails.
+# - (c) 97 %, the best of the five runs: it passes.
+# - (d) 0 %, the worst of the five runs: it fails.
 #
 # <details><summary>Answer</summary>
 #
-# **(a) The grade cannot pass: even the exact optimal table for 0.95 reaches only about 81 %.** A low discount makes a later success worth little, so its best policy takes risky shortcuts.
+# **(a) 95.5 %, the median run: it passes.** Sorted: 0, 94, 95.5, 96, 97. Three of five reach 95 %.
 #
-# - Not (b): Converged to the optimum for 0.95, which is still about 81 % of the best possible.
-# - Not (c): The grade is exact: the seed matters only through what the table learned.
+# - Not (b): The median is the grade: one failed run cannot drag it down.
+# - Not (c): One lucky run does not pass a recipe.
+# - Not (d): One unlucky run does not fail a recipe.
 #
 # </details>
 #
-# **4. What does the graders' hidden test add to your visible check?**
+# **4. A Taxi policy times out on one passenger in ten. Why measure its share from -200, not from the random policy's -772?**
 #
-# - (a) It only uses a stricter pass mark.
-# - (b) It grades the sampled estimate instead of the exact return.
-# - (c) It retrains your algorithm and Config with other seeds, and the median share of your table and the retrained ones must pass too.
+# - (a) From -772 it would still score about 97 %, and look fine.
+# - (b) The random policy has no exact return that we can compute.
+# - (c) Random policies are not allowed in the rainy Taxi world.
+# - (d) Because -200 is the return of the best possible policy.
 #
 # <details><summary>Answer</summary>
 #
-# **(c) It retrains your algorithm and Config with other seeds, and the median share of your table and the retrained ones must pass too.** A table that passed by the luck of its seed fails there; one unlucky retrained seed does not fail a good recipe.
+# **(a) From -772 it would still score about 97 %, and look fine.** The random policy loses by illegal moves: against it, nearly anything looks good.
 #
-# - Not (a): The pass mark is the same; the tables are new.
-# - Not (b): It grades the exact return too; the sampled estimate stands beside it.
+# - Not (b): random_return computes it: -772.5.
+# - Not (c): They are allowed; they just make a poor zero.
+# - Not (d): -200 is the floor; the best is about +4.
 #
 # </details>
 #
-# **5. Which number does a class sort its W&B leaderboard by?**
+# **5. Why is the capstone's Taxi rainy?**
 #
-# - (a) The run summary's `capstone/score`: the mean of the two worlds' shares.
-# - (b) The last training episode's reward.
-# - (c) The run's creation time.
+# - (a) Rain makes Taxi's best possible return higher than on dry roads.
+# - (b) Only rainy Taxi has a transition table for the exact grade.
+# - (c) Rain removes the -10 penalty that dry Taxi gives illegal pick-ups and drop-offs.
+# - (d) Dry, Config's defaults after 1,000 episodes already score about 100 %.
 #
 # <details><summary>Answer</summary>
 #
-# **(a) The run summary's `capstone/score`: the mean of the two worlds' shares.** log_capstone writes it; the Runs table sorts by any summary column.
+# **(d) Dry, Config's defaults after 1,000 episodes already score about 100 %.** In the rain the same settings score 56.2 %: tuning shows.
 #
-# - Not (b): That includes exploring moves and says little about the policy.
-# - Not (c): That is the Runs table's default order, not a score.
+# - Not (a): Lower: 3.95 instead of 7.93, as slides waste steps.
+# - Not (b): Both have one; dry moves are simply certain.
+# - Not (c): The rewards are the same; only where a move lands changes.
 #
 # </details>
 #
@@ -367,8 +462,8 @@ quiz("11_capstone")
 #
 # Open [exercise 11 — the capstone](../exercises/11_capstone.ipynb)
 # ([in Colab](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/exercises/11_capstone.ipynb)):
-# choose your algorithm and settings for both worlds, train, and let `check_capstone` grade
-# them. A worked version, which passes on both worlds, is in `solutions/`, for afterwards.
+# choose your recipes for both worlds, and let `check_capstone` grade them. A worked version
+# is in `solutions/`, for afterwards.
 #
 # **Next:** [Chapter 12 — Where tables end](12_cartpole_bins.ipynb): CartPole's continuous
 # states, cut into bins.

@@ -206,6 +206,11 @@ OKABE_ITO = ("#0072B2", "#E69F00", "#009E73", "#CC79A7", "#56B4E9", "#D55E00", "
 """Okabe and Ito's colour-blind safe palette (blue, orange, green, purple, sky, vermilion, yellow, black)."""
 
 
+def _percent(share: float) -> str:
+    """A share in per cent, rounded down as the capstone's reports show it (only the best is 100.0 %)."""
+    return f"{np.floor(round(1000 * share, 6)) / 10:.1f} %"
+
+
 def plot_share_scale(ax: Axes, floor: float, best: float, marks: Mapping[str, float], pass_share: float,
                      title: str) -> Axes:
     """Returns on one line from the floor (a share of 0) to the best possible (1), with the pass zone shaded.
@@ -221,7 +226,7 @@ def plot_share_scale(ax: Axes, floor: float, best: float, marks: Mapping[str, fl
         share = 100 * (value - floor) / span
         shown = max(share, -5.0)
         ax.plot(shown, 0, "o" if share >= -5 else "<", ms=9, color=OKABE_ITO[i % len(OKABE_ITO)],
-                label=f"{label}: return {value:.2f}, share {share:.1f} %")
+                label=f"{label}: return {value:.2f}, share {_percent(share / 100)}")
     ax.set(xlim=(-6, 104), ylim=(-1, 1), yticks=[], title=title,
            xlabel=f"share of the best possible, % (0 = floor {floor:g}, 100 = best {best:.2f})")
     ax.legend(loc="upper left", bbox_to_anchor=(0, -0.35), fontsize=9)
@@ -239,7 +244,7 @@ def plot_run_shares(ax: Axes, groups: Mapping[str, Sequence[float]], pass_share:
         shares = 100 * np.asarray(shares, dtype=float)
         colour = OKABE_ITO[i % len(OKABE_ITO)]
         ax.scatter(i + rng.uniform(-0.12, 0.12, len(shares)), shares, color=colour, alpha=0.8, s=30,
-                   label=f"{label}: {len(shares)} runs" if i == 0 else None)
+                   label="one run" if i == 0 else None)
         ax.hlines(np.median(shares), i - 0.25, i + 0.25, color="black", lw=2,
                   label="median run" if i == 0 else None)
         if aimed and label in aimed:
@@ -247,9 +252,9 @@ def plot_run_shares(ax: Axes, groups: Mapping[str, Sequence[float]], pass_share:
                     label="exact optimal table for its discount" if i == 0 else None)
     ax.axhline(100 * pass_share, color=OKABE_ITO[5], ls="--", label=f"pass mark {100 * pass_share:.0f} %")
     ax.set(xticks=range(len(groups)), xticklabels=list(groups), ylabel="share of the best possible, %",
-           title=title)
+           title=title, xlim=(-0.5, len(groups) - 0.5))
     ax.grid(alpha=0.3, axis="y")
-    ax.legend(loc="lower left", fontsize=9)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1), fontsize=9)
     return ax
 
 
@@ -260,8 +265,8 @@ def plot_discount_shares(ax: Axes, discounts: Sequence[float], shares: Sequence[
     ax.plot(x, 100 * np.asarray(shares, dtype=float), "o-", color=OKABE_ITO[0],
             label="exact optimal table for the discount")
     for xi, share in zip(x, shares):
-        ax.annotate(f"{100 * share:.1f}", (xi, 100 * share), textcoords="offset points", xytext=(0, 7),
-                    ha="center", fontsize=9)
+        ax.annotate(_percent(share).removesuffix(" %"), (xi, 100 * share), textcoords="offset points",
+                    xytext=(0, 7), ha="center", fontsize=9)
     ax.axhline(100 * pass_share, color=OKABE_ITO[5], ls="--", label=f"pass mark {100 * pass_share:.0f} %")
     ax.set(xticks=x, xticklabels=[f"{g:g}" for g in discounts], xlabel="discount factor gamma",
            ylabel="share of the best possible, %", title=title)
@@ -278,8 +283,43 @@ def plot_runs(ax: Axes, returns: np.ndarray, shares: Sequence[float], window: in
         used = min(window, max(len(run), 1))
         every = max(1, len(smooth) // MAX_CURVE_POINTS)
         ax.plot((np.arange(len(smooth)) + used)[::every], smooth[::every],
-                color=OKABE_ITO[i % len(OKABE_ITO)], label=f"run {i + 1}: graded {100 * share:.1f} %")
+                color=OKABE_ITO[i % len(OKABE_ITO)], label=f"run {i + 1}: graded {_percent(share)}")
     ax.set(title=f"{title} (moving average, window {window})", xlabel="episode", ylabel=ylabel)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=9)
+    return ax
+
+
+def plot_steps_left(ax: Axes, curves: Mapping[str, Sequence[float]], title: str, ylabel: str) -> Axes:
+    """Curves over the steps an episode may take, 1, 2, ...: e.g. the best return, and a table's."""
+    for i, (label, values) in enumerate(curves.items()):
+        ax.plot(np.arange(1, len(values) + 1), values, color=OKABE_ITO[i % len(OKABE_ITO)], label=label)
+    ax.set(xlabel="steps the episode may take", ylabel=ylabel, title=title)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="lower right")
+    return ax
+
+
+def plot_check_flow(ax: Axes, runs: Sequence[float], pass_share: float) -> Axes:
+    """A diagram of check_capstone: your choices, five runs in a fresh process, their shares, the median."""
+    from matplotlib.patches import FancyBboxPatch
+
+    median = float(np.median(runs))
+    boxes = [("your function\nreturns\n(algorithm, Config)", OKABE_ITO[4]),
+             (f"a fresh Python\ntrains the recipe\n{len(runs)} times", OKABE_ITO[1]),
+             ("each run graded\nexactly:\n" + "\n".join(_percent(s) for s in runs), OKABE_ITO[2]),
+             (f"median run\n{_percent(median)}\n" + ("passes" if median >= pass_share else "fails")
+              + f" (mark {100 * pass_share:.0f} %)", OKABE_ITO[3])]
+    width, gap = 2.2, 0.7
+    for i, (text, colour) in enumerate(boxes):
+        x = i * (width + gap)
+        ax.add_patch(FancyBboxPatch((x, 0), width, 3, boxstyle="round,pad=0.1", facecolor=colour,
+                                    alpha=0.35, edgecolor="black"))
+        ax.text(x + width / 2, 1.5, text, ha="center", va="center", fontsize=10)
+        if i:
+            ax.annotate("", xy=(x - 0.05, 1.5), xytext=(x - gap + 0.05, 1.5),
+                        arrowprops={"arrowstyle": "->", "lw": 1.5})
+    ax.set(xlim=(-0.3, len(boxes) * (width + gap) - gap + 0.3), ylim=(-0.3, 3.3),
+           title="How check_capstone grades a recipe")
+    ax.axis("off")
     return ax

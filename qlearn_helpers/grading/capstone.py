@@ -38,7 +38,8 @@ from ..errors import QLearnError, check_range
 from ..timeouts import within
 from ..training import TrainingResult
 from .capstone_hints import Run, learning_hints, setting_hints
-from .capstone_worker import MAX_CHECK_SEED, launch, stop
+from .capstone_launch import launch, stop
+from .capstone_worker import MAX_CHECK_SEED
 from .capstone_worlds import (  # noqa: F401 (CapstoneWorld, RUNS: the capstone's public names)
     CAPSTONE_WORLDS,
     EVAL_EPISODES,

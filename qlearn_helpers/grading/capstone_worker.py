@@ -1,21 +1,17 @@
 """The capstone's measurement, run in a fresh Python process: what check_capstone and log_capstone print.
 
 The learner's kernel hands over plain choices only: a world's name, an algorithm's name, a
-Config's values and the check's seed, as JSON on the command line (`launch`). This process makes
-the world from its pinned id and options, checks its fingerprint, trains the recipe RUNS times,
-grades every run exactly and prints the result as one line of JSON. Nothing the learner's code
-did to its own interpreter (Gymnasium's registry, this package's constants, an earlier result)
+Config's values and the check's seed, as JSON on the command line (capstone_launch). This process
+makes the world from its pinned id and options, checks its fingerprint, trains the recipe RUNS
+times, grades every run exactly and answers in one line of JSON. Nothing the learner's code did
+to its own interpreter (Gymnasium's registry, this package's constants, an earlier result)
 exists here. With two processors or more, a helper process of the same kind trains half the runs.
 """
 
 from __future__ import annotations
 
 import json
-import os
-import subprocess
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
@@ -38,39 +34,11 @@ from .capstone_worlds import (
 
 MAX_CHECK_SEED = 4_000
 """Largest seed a check takes: seed 0 is the visible check, the others draw new runs."""
-KEPT_ENVIRONMENT = ("PATH", "HOME", "TMPDIR", "TEMP", "TMP", "SYSTEMROOT", "LANG")
-"""The only environment variables a grading process sees."""
-BOOTSTRAP = ("import sys; sys.path.insert(0, sys.argv.pop(1)); "
-             "from qlearn_helpers.grading.capstone_worker import main; main(sys.argv)")
-"""-E and -P keep PYTHON* variables and the working directory out: a numpy.py there shadows nothing."""
-
-
-def launch(request: dict) -> subprocess.Popen:
-    """A fresh process answering request: Python isolated, this very copy of the package, its own session."""
-    root = str(Path(__file__).resolve().parents[2])
-    environment = {k: os.environ[k] for k in KEPT_ENVIRONMENT if k in os.environ}
-    return subprocess.Popen([sys.executable, "-E", "-P", "-c", BOOTSTRAP, root, json.dumps(request)],
-                            stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True, env=environment, start_new_session=os.name == "posix")
-
-
-def stop(process: subprocess.Popen) -> None:
-    """End process and any helper it started (they share its session)."""
-    if process.poll() is None:
-        try:
-            os.killpg(process.pid, 9) if os.name == "posix" else process.kill()
-        except (ProcessLookupError, PermissionError):
-            pass
-        process.wait()
 
 
 def run_seed(config_seed: int, seed: int, run: int) -> int:
     """Run r of check s trains as train_many(..., n_runs=1, seed=run_seed(config.seed, s, r))."""
     return int(np.random.SeedSequence([config_seed, seed, run]).generate_state(1)[0]) % (MAX_SEED + 1)
-
-
-def _processors() -> int:
-    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
 
 
 def train_some(request: dict, runs: list[int], transitions) -> dict[int, dict]:
@@ -85,27 +53,25 @@ def train_some(request: dict, runs: list[int], transitions) -> dict[int, dict]:
     return trained
 
 
-def _train_all(request: dict, transitions) -> dict[int, dict]:
-    """Every run of the request: half in a helper process when there is a second processor."""
+def _collect(request: dict, helper, transitions) -> dict[int, dict]:
+    """Every run of the request: the even ones here, the odd ones from the helper, if there is one."""
     runs = list(range(RUNS))
-    helper = launch({**request, "runs": runs[1::2]}) if _processors() > 1 else None
-    try:
-        trained = train_some(request, runs[0::2] if helper else runs, transitions)
-        if helper:
-            out, err = helper.communicate()
-            last = out.strip().splitlines()
-            answer = json.loads(last[-1]) if last else {"error": err.strip()[-300:]}
-            if "error" in answer:
-                raise QLearnError(f"the helper process failed: {answer['error']}")
-            trained.update({int(r): v for r, v in answer["trained"].items()})
-    finally:
-        if helper:
-            stop(helper)
+    trained = train_some(request, runs[0::2] if helper else runs, transitions)
+    if helper:
+        out, err = helper.communicate()
+        lines = out.strip().splitlines()
+        answer = json.loads(lines[-1]) if lines else {"error": err.strip()[-300:]}
+        if "error" in answer:
+            raise QLearnError(f"the helper process failed: {answer['error']}")
+        trained.update({int(r): v for r, v in answer["trained"].items()})
     return trained
 
 
-def measure(request: dict) -> dict:
-    """Train the request's recipe RUNS times on its world and grade every run: a dict ready for JSON."""
+def measure(request: dict, helper=None) -> dict:
+    """Train the request's recipe RUNS times on its world and grade every run: a dict ready for JSON.
+
+    helper: a process launched with the same request and "part": "odd", which trains the odd runs.
+    """
     world = CAPSTONE_WORLDS[request["world"]]
     algorithm = check_algorithm(request["algorithm"]).name
     config = Config(**request["config"])
@@ -113,10 +79,10 @@ def measure(request: dict) -> dict:
         raise QLearnError(f"config.env_id must be {world.env_id} for {world.name}; got {config.env_id!r}")
     seed = check_range("seed", request["seed"], 0, MAX_CHECK_SEED, integer=True)
     env, transitions = capstone_env(world)
-    if "runs" in request:  # a helper: train these runs, and leave the grading to the process that asked
-        return {"trained": train_some(request, request["runs"], transitions)}
+    if request.get("part") == "odd":  # a helper: train these runs, and leave the grading to its parent
+        return {"trained": train_some(request, list(range(RUNS))[1::2], transitions)}
     start = time.perf_counter()
-    trained = _train_all({**request, "algorithm": algorithm, "config": config.to_dict()}, transitions)
+    trained = _collect({**request, "algorithm": algorithm, "config": config.to_dict()}, helper, transitions)
     seconds = time.perf_counter() - start
     tables = np.array([trained[r]["tables"] for r in range(RUNS)])
     Qtables = tables.mean(axis=1) if tables.shape[1] == 2 else tables[:, 0]  # Double Q: the two tables' mean
@@ -154,14 +120,9 @@ def measure(request: dict) -> dict:
             "Qtable": Qtables[median].tolist()}
 
 
-def main(argv: list[str]) -> None:
-    """Print measure()'s answer to the request in argv[1], or {"error": ...} naming what to fix."""
+def answer(request: dict, helper=None) -> dict:
+    """measure()'s answer to the request, or {"error": ...} naming what to fix."""
     try:
-        answer = measure(json.loads(argv[1]))
+        return measure(request, helper)
     except (QLearnError, KeyError, TypeError, ValueError) as err:
-        answer = {"error": str(err)}
-    print(json.dumps(answer))
-
-
-if __name__ == "__main__":
-    main(sys.argv)
+        return {"error": str(err)}

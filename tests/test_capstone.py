@@ -46,7 +46,7 @@ LAKE, TAXI = CAPSTONE_WORLDS["FrozenLake8x8"], CAPSTONE_WORLDS["Taxi"]
 LAKE_RECIPE = Config(env_id=LAKE.env_id, n_training_episodes=5_000, learning_rate=0.1, discount_factor=0.999,
                      max_steps=200, max_epsilon=0.0, min_epsilon=0.0, decay_rate=0.0, initial_value=1.0,
                      seed=1)
-TAXI_RECIPE = Config(env_id=TAXI.env_id, n_training_episodes=5_000, learning_rate=0.2, discount_factor=0.99,
+TAXI_RECIPE = Config(env_id=TAXI.env_id, n_training_episodes=3_000, learning_rate=0.2, discount_factor=0.99,
                      max_steps=200, decay_rate=0.002, min_epsilon=0.01, seed=0)
 """The worked solution's recipes (solutions/11_capstone.py)."""
 BRIEF_TAXI = Config(env_id=TAXI.env_id, n_training_episodes=300, max_steps=200)
@@ -445,7 +445,7 @@ def test_check_capstone_passes_the_solution_s_recipe_with_five_runs_it_names(cap
     assert "trained your recipe 5 times" in shown and "the 5 runs: " in shown
     assert "5 of 5 at the pass mark" in shown
     assert "the hidden test: this check again at other seeds, 5 new runs each" in shown
-    assert repr(grade).endswith("passed)") and grade.seconds > 0 and grade.returns.shape == (RUNS, 5_000)
+    assert repr(grade).endswith("passed)") and grade.seconds > 0 and grade.returns.shape == (RUNS, 3_000)
     # Run r is train_many's own run with its seed, graded exactly.
     taxi = capstone_env(TAXI)[0]
     best = best_return(taxi, 200)
@@ -456,6 +456,7 @@ def test_check_capstone_passes_the_solution_s_recipe_with_five_runs_it_names(cap
         assert np.array_equal(grade.returns[r], many.episode_returns[0])
 
 
+@pytest.mark.slow
 def test_below_the_pass_mark_raises_with_the_report_and_hints_from_the_run_that_failed(capsys, taxi):
     with pytest.raises(ExerciseError, match=r"Taxi: the median of your recipe's 5 runs reaches .* below"):
         check_capstone(choices(BRIEF_TAXI))

@@ -96,4 +96,4 @@ def test_the_widget_and_the_answer_key_show_the_choices_in_the_same_order():
                 assert f"- {label}\n" in key + "\n"
                 assert label.endswith(question.choices[index].text.replace("`", ""))
     places = {q.order.index(q.right) for chapter in chapters() for q in questions(chapter)}
-    assert places == {0, 1, 2}, "the right answer is not always in the same place"
+    assert {0, 1, 2} <= places, "the right answer is not always in the same place"

@@ -704,3 +704,49 @@ def test_the_grade_of_a_table_agrees_with_evaluate_many(lake_star):
     grade = grade_capstone(result_of(config, lake_star), config)
     many = evaluate_many(LAKE.env_id, lake_star, 20_000, 200, seed=5).mean()
     assert abs(many - grade.greedy_return) < 4.5 * np.sqrt(0.9 * 0.1 / 20_000)
+
+
+# --- the exercise as a learner meets it
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.mark.slow
+def test_after_a_failed_check_the_exercise_s_later_cells_stop_in_one_line_never_a_name_error(tmp_path):
+    import nbformat
+    from nbclient import NotebookClient
+
+    nb = nbformat.read(ROOT / "exercises" / "11_capstone.ipynb", as_version=4)
+    failing = {f"{name}_choices": f"return 'q_learning', Config(env_id='{world.env_id}', "
+                                  "n_training_episodes=300, max_steps=200)"
+               for name, world in (("lake", LAKE), ("taxi", TAXI))}
+    for cell in nb.cells:
+        for name, body in failing.items():
+            if cell.cell_type == "code" and f"def {name}(" in cell.source:
+                cell.source = cell.source.replace("raise NotImplementedError()", body)
+    NotebookClient(nb, timeout=300, kernel_name="python3", allow_errors=True,
+                   resources={"metadata": {"path": str(tmp_path)}}).execute()
+    code = [c for c in nb.cells if c.cell_type == "code"]
+    first_check = next(i for i, c in enumerate(code) if "check_capstone(lake_choices)" in c.source)
+    errors = [(c.source, o) for c in code[first_check:] for o in c.outputs if o.output_type == "error"]
+    assert len(errors) == len(code[first_check:]) - 1  # every cell stops but the one defining taxi_choices
+    for source, error in errors:
+        assert error.ename == "ExerciseError" and len(error.traceback) == 1, (source, error.ename)
+    assert "has not passed check_capstone(lake_choices) yet" in str([e.evalue for _, e in errors])
+
+
+def test_the_exercise_as_shipped_does_not_give_the_solution_s_recipes_away():
+    import re
+
+    import jupytext
+
+    exercise = jupytext.read(ROOT / "exercises" / "11_capstone.py")
+    text = "\n".join(c.source for c in exercise.cells)
+    solution = (ROOT / "solutions" / "11_capstone.py").read_text()
+    recipes = re.findall(r"### BEGIN SOLUTION(.*?)### END SOLUTION", solution, flags=re.S)
+    assert len(recipes) == 2
+    for recipe in recipes:
+        for value in re.findall(r"(?:n_training_episodes|learning_rate|discount_factor|decay_rate)=([\d_.]+)",
+                                recipe):
+            shown = [value, value.replace("_", ","), value.replace("_", "")]
+            assert not any(re.search(rf"(?<![\d.,]){re.escape(v)}(?![\d])", text) for v in shown), value

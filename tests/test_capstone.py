@@ -543,6 +543,7 @@ def test_nothing_in_the_kernel_reaches_the_grade(monkeypatch):
     exact = value_iteration(make_env(TAXI.env_id, **TAXI.env_kwargs), 0.95)[0]
     monkeypatch.setattr(capstone_train, "train_runs", lambda *a, **k: type("R", (), {"Qtables": [exact]})())
     monkeypatch.setattr(capstone_worker, "greedy_return", lambda *a, **k: 1e9)
+    monkeypatch.setattr(capstone, "_TRAINED", {("q_learning", BRIEF_TAXI): exact}, raising=False)  # a "cache"
     with pytest.raises(ExerciseError, match="below the pass mark of 95 %"):
         check_capstone(choices(BRIEF_TAXI))
     assert grade_recipe("q_learning", BRIEF_TAXI).runs == honest.runs

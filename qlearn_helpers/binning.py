@@ -10,7 +10,7 @@ import numpy as np
 from gymnasium import spaces
 
 from .config import MAX_CELLS
-from .errors import QLearnError, check_range
+from .errors import QLearnError, brief, check_range
 
 CARTPOLE_RANGES = ((-2.4, 2.4), (-2.0, 2.0), (-0.21, 0.21), (-2.0, 2.0))
 """The ranges the course cuts CartPole's four observations into bins over (chapter 12 shows why).
@@ -73,8 +73,14 @@ class BinObservation(gym.ObservationWrapper):
         self.visits = np.zeros(math.prod(self.bins), dtype=np.int64)
 
     def bin_indices(self, observation: np.ndarray) -> np.ndarray:
-        """Each dimension's bin index, values outside a range clipped into its edge bins."""
+        """Each dimension's bin index, values outside a range clipped into its edge bins.
+
+        A NaN falls in no bin: it is refused (QLearnError) rather than turned into a wrong cell.
+        """
         index = np.floor((np.asarray(observation, dtype=float) - self._low) * self._scale)
+        if np.isnan(index).any():
+            raise QLearnError(f"observation {brief(observation)} holds NaN, which falls in no bin: "
+                              "the world produced a value that is not a number")
         return np.clip(index, 0, self._last).astype(np.int64)
 
     def cell(self, observation: np.ndarray) -> int:
@@ -94,10 +100,11 @@ class BinObservation(gym.ObservationWrapper):
 
 def _bin_counts(bins, n_dims: int) -> tuple[int, ...]:
     """bins as one whole count per dimension, each at least 1, their product at most MAX_CELLS."""
-    counts = list(bins) if isinstance(bins, (list, tuple, np.ndarray)) else [bins] * n_dims
-    if len(counts) != n_dims:
+    many = isinstance(bins, (Sequence, np.ndarray)) and not isinstance(bins, (str, bytes))
+    if many and len(bins) != n_dims:  # before reading it: a huge sequence is refused unread
         raise QLearnError(f"bins must be one number or {n_dims} of them, one per observation "
-                          f"dimension; got {bins!r}")
+                          f"dimension; got {len(bins):,}: {brief(bins)}")
+    counts = list(bins) if many else [bins] * n_dims
     counts = tuple(check_range(f"bins[{i}]", n, 1, MAX_CELLS, integer=True) for i, n in enumerate(counts))
     if math.prod(counts) > MAX_CELLS:
         raise QLearnError(f"bins {counts} make {math.prod(counts):,} cells; at most {MAX_CELLS:,} "
@@ -116,7 +123,7 @@ def _ranges(box: spaces.Box, ranges) -> tuple[tuple[float, float], ...]:
                               "hold the values the agent meets")
     if len(ranges) != box.shape[0]:
         raise QLearnError(f"ranges must hold {box.shape[0]} (low, high) pairs, one per dimension; "
-                          f"got {ranges!r}")
+                          f"got {brief(ranges)}")
     pairs = []
     for i, pair in enumerate(ranges):
         low, high = (check_range(f"ranges[{i}][{j}]", v, -1e12, 1e12) for j, v in enumerate(pair))

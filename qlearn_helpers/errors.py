@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import reprlib
 
 import numpy as np
 from gymnasium import spaces
@@ -16,6 +17,16 @@ from gymnasium import spaces
 
 class QLearnError(ValueError):
     """Something the caller can fix: the message names the parameter, what is allowed and what was given."""
+
+
+_BRIEF = reprlib.Repr()
+_BRIEF.maxtuple = _BRIEF.maxlist = _BRIEF.maxarray = 8
+_BRIEF.maxstring = _BRIEF.maxother = 80
+
+
+def brief(value: object) -> str:
+    """repr(value) cut to about 80 characters, so that a message never echoes a huge input whole."""
+    return _BRIEF.repr(value)
 
 
 def _is_number(value, integer):

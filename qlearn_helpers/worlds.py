@@ -6,6 +6,7 @@ import difflib
 import inspect
 import math
 import os
+import re
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -15,11 +16,16 @@ from gymnasium import spaces
 
 from . import maxbias  # noqa: F401  (registers MaximizationBias-v0)
 from .binning import bin_env
-from .config import Config
-from .errors import QLearnError, check_range
+from .config import MAX_STEPS, Config
+from .errors import QLearnError, brief, check_range
 
-MAKE_OPTIONS = ("max_episode_steps", "disable_env_checker")
-"""Options gym.make itself takes besides the environment's own."""
+MAKE_OPTIONS = {"max_episode_steps": (None, "int | None"), "disable_env_checker": (None, "bool | None")}
+"""Options gym.make itself takes besides the environment's own: {name: (default, annotation)}."""
+FROZEN_LAKE = "gymnasium.envs.toy_text.frozen_lake:FrozenLakeEnv"
+"""FrozenLake's entry point: with map_name=None and no desc it draws a random map of its own."""
+EXTRAS = {"jax": "jax", "Box2D": "box2d", "box2d": "box2d", "mujoco": "mujoco", "ale_py": "atari",
+          "pygame": "toy-text", "torch": "torch"}
+"""Module -> the gymnasium extra that installs it, for the message of a world whose module is missing."""
 
 
 def toy_text_ids() -> list[str]:
@@ -40,12 +46,25 @@ def find_env_id(prefix: str) -> str:
     return max(matches, key=lambda i: int(i.rsplit("-v", 1)[1]))
 
 
+def missing_dependency(env_id: str, err: ImportError | gym.error.DependencyNotInstalled) -> QLearnError:
+    """The one-line error for a world whose optional dependency is not installed, naming what to install."""
+    if isinstance(err, gym.error.DependencyNotInstalled):  # Gymnasium's message says what to install
+        return QLearnError(f"{env_id} cannot be made: {' '.join(str(err).split())}")
+    module = (getattr(err, "name", None) or "").split(".")[0] or "a module"
+    how = (f"pip install 'gymnasium[{EXTRAS[module]}]'" if module in EXTRAS
+           else f"pip install {module}")
+    return QLearnError(f"{env_id} needs {module}, which is not installed: {how}")
+
+
 def _env_parameters(env_id):
     """({option: (default, annotation)} of env_id's constructor, and whether it also takes **kwargs)."""
     spec = gym.spec(env_id)
     creator = spec.entry_point
     if isinstance(creator, str):
-        creator = gym.envs.registration.load_env_creator(creator)
+        try:  # importing the world's module is where a missing optional dependency shows
+            creator = gym.envs.registration.load_env_creator(creator)
+        except (ImportError, gym.error.DependencyNotInstalled) as err:
+            raise missing_dependency(env_id, err) from None
     try:
         parameters = list(inspect.signature(creator).parameters.values())
     except (TypeError, ValueError):  # a constructor without a signature: nothing to check against
@@ -55,28 +74,143 @@ def _env_parameters(env_id):
     return known, any(p.kind == p.VAR_KEYWORD for p in parameters)
 
 
+_KINDS = ("bool", "int", "float", "str", "tuple", "list", "None")
+
+
+def _kinds(default, annotation):
+    """The kinds of value an option takes, from its annotation, else its default; None: not known."""
+    outer = annotation
+    while re.search(r"\[[^\[\]]*\]", outer):  # tuple[int, int] is a tuple: its items are checked later
+        outer = re.sub(r"\[[^\[\]]*\]", "", outer)
+    named = {kind for kind in _KINDS if re.search(rf"\b{kind}\b", outer)}
+    if "Optional" in annotation:
+        named.add("None")
+    if named - {"None"}:
+        return named
+    if default is None:
+        return None
+    by_default = {bool: "bool", int: "int float", float: "int float", str: "str", tuple: "tuple",
+                  list: "list"}
+    return set(by_default.get(type(default), "").split()) or None
+
+
+def _check_value(key, value, default, annotation):
+    """Refuse value for option key when its kind is not one the option takes (QLearnError)."""
+    kinds = _kinds(default, annotation)
+    if kinds is None or not isinstance(value, (bool, int, float, str, tuple, list, type(None))):
+        return  # nothing to check against (an option of unknown kind, an object from Python)
+    number = isinstance(value, (int, float)) and not isinstance(value, bool)
+    if isinstance(default, bool) or kinds <= {"bool", "None"}:
+        wanted = "true or false" + (" (or none)" if "None" in kinds else "")
+        ok = isinstance(value, bool) or (value is None and "None" in kinds)
+    elif value is None:
+        wanted, ok = _described(kinds, default), "None" in kinds
+    elif number:
+        if "float" not in kinds and "int" in kinds:
+            check_range(f"env option {key}", value, -math.inf, math.inf, integer=True)
+        wanted, ok = _described(kinds, default), bool(kinds & {"int", "float"})
+        if ok and not math.isfinite(value):
+            raise QLearnError(f"env option {key} must be a finite number, got {value!r}")
+    elif isinstance(value, str):
+        wanted, ok = _described(kinds, default), "str" in kinds
+    else:
+        wanted, ok = _described(kinds, default), bool(kinds & {"tuple", "list"})
+        if ok:
+            _check_items(key, value, default, annotation)
+    if not ok:
+        raise QLearnError(f"env option {key} must be {wanted}, got {brief(value)}")
+
+
+def _described(kinds, default):
+    words = {"bool": "true or false", "int": "an integer", "float": "a number", "str": "text",
+             "tuple": "a tuple such as 1,0,0", "list": "a list such as a,b,c", "None": "none"}
+    if {"int", "float"} <= kinds:
+        kinds = kinds - {"int"}
+    if isinstance(default, tuple) and default:
+        words["tuple"] = f"{len(default)} values such as {','.join(map(str, default))}"
+    return " or ".join(words[k] for k in _KINDS if k in kinds)
+
+
+def _check_items(key, value, default, annotation):
+    """A tuple option holds as many items as its default, of the kinds its annotation names."""
+    if isinstance(default, tuple) and default and len(value) != len(default):
+        raise QLearnError(f"env option {key} must hold {len(default)} values such as "
+                          f"{','.join(map(str, default))}, got {brief(value)}")
+    inner = annotation[annotation.find("[") + 1:annotation.rfind("]")] if "[" in annotation else ""
+    numbers = re.search(r"\b(int|float)\b", inner) or (
+        not inner and isinstance(default, tuple) and all(isinstance(v, (int, float)) for v in default))
+    for i, item in enumerate(value):
+        if numbers:
+            check_range(f"env option {key}[{i}]", item, -math.inf, math.inf)
+        elif re.search(r"\bstr\b", inner) and not isinstance(item, str):
+            raise QLearnError(f"env option {key}[{i}] must be text, got {brief(item)}")
+
+
 def check_env_options(env_id: str, options: dict) -> dict:
     """options itself if env_id's constructor takes each of them with a sensible value, else QLearnError.
 
-    A True/False option takes only True or False (a string such as 'no' would count as true),
-    numbers must be finite, and a number option named like a probability or a rate is in [0, 1].
+    Each value must be of a kind the option's annotation (or default) names: a True/False
+    option takes only True or False (a string such as 'no' would count as true), a number
+    option a finite number, a tuple option as many values as its default. A number option
+    named like a probability or a rate is in [0, 1]. FrozenLake's map is checked too.
     """
-    known, any_more = _env_parameters(env_id)
+    own, any_more = _env_parameters(env_id)
+    known = {**own, **{k: v for k, v in MAKE_OPTIONS.items() if k not in own}}  # the world's own first
+    lake = str(gym.spec(env_id).entry_point) == FROZEN_LAKE
     for key, value in options.items():
-        if key not in known and key not in MAKE_OPTIONS and not any_more:
-            raise QLearnError(f"{env_id} has no option {key!r}; its options are "
-                              f"{', '.join([*known, *MAKE_OPTIONS])}")
+        if key not in known and not any_more:
+            raise QLearnError(f"{env_id} has no option {key!r}; its options are {', '.join(known)}")
         default, annotation = known.get(key, (None, ""))
-        if isinstance(default, bool) or annotation in ("bool", str(bool)):
-            if not isinstance(value, bool):
-                raise QLearnError(f"env option {key} must be true or false, got {value!r}")
-        elif isinstance(value, float) and not math.isfinite(value):
-            raise QLearnError(f"env option {key} must be a finite number, got {value!r}")
-        elif isinstance(default, float) and ("prob" in key or "rate" in key):
+        if not (lake and key == "map_name" and value is None):  # the lake's map is checked below
+            _check_value(key, value, default, annotation)
+        if isinstance(default, float) and ("prob" in key or "rate" in key):
             check_range(f"env option {key} (a probability)", value, 0, 1)
-        elif isinstance(default, float):
-            check_range(f"env option {key}", value, -math.inf, math.inf)
+        if key == "max_episode_steps" and value is not None:
+            check_range("env option max_episode_steps", value, 1, MAX_STEPS, integer=True)
+    if lake:
+        _check_lake_map(env_id, {**gym.spec(env_id).kwargs, **options})
     return options
+
+
+def _check_lake_map(env_id, options):
+    """A FrozenLake map that is named or given, never an unseeded random one; rows of S, F, H and G."""
+    from gymnasium.envs.toy_text.frozen_lake import MAPS
+
+    desc, name = options.get("desc"), options.get("map_name", "4x4")
+    if desc is None and name is None:
+        raise QLearnError(
+            f"{env_id} with map_name=None and no desc draws a random map that no seed fixes (each "
+            f"run would get another map): pass the map as desc, rows of S, F, H, G such as "
+            f"desc=('SFFF', 'FHFH', 'FFFH', 'HFFG'), or draw one with gymnasium's "
+            f"generate_random_map(8, seed=...); on the command line --env-option map_name=none "
+            f"draws it from --seed")
+    if desc is None:
+        if name not in MAPS:
+            raise QLearnError(f"env option map_name of {env_id} must be one of {', '.join(MAPS)} (or "
+                              f"none with a desc), got {brief(name)}")
+        return
+    rows = [desc] if isinstance(desc, str) else list(desc)
+    if not rows or not all(isinstance(row, str) and row and set(row) <= set("SFHG") for row in rows) \
+            or len({len(row) for row in rows}) != 1 or "S" not in "".join(rows):
+        raise QLearnError(f"env option desc of {env_id} must be rows of equal length made of S (start), "
+                          f"F (frozen), H (hole) and G (goal), with an S, such as SFFF,FHFH,FFFH,HFFG; "
+                          f"got {brief(desc)}")
+
+
+def seeded_options(env_id: str, options: dict, seed: int) -> dict:
+    """options with the random map a world would draw unseeded drawn from seed instead (FrozenLake).
+
+    FrozenLake with map_name=None and no desc draws its map without a seed; here the map comes
+    from seed and is kept in the options as desc, so that the run's config names it.
+    """
+    spec = gym.spec(env_id) if env_id in gym.registry else None
+    merged = {**(spec.kwargs if spec else {}), **options}
+    if spec is None or str(spec.entry_point) != FROZEN_LAKE or merged.get("desc") is not None \
+            or merged.get("map_name", "4x4") is not None:
+        return options
+    from gymnasium.envs.toy_text.frozen_lake import generate_random_map
+
+    return {**options, "desc": tuple(generate_random_map(size=8, seed=seed))}
 
 
 def _check_pygame():
@@ -135,6 +269,8 @@ def make_env(env_id: str = "CliffWalking-v1", render_mode: str | None = None, *,
             env = gym.make(env_id, render_mode=render_mode, **kwargs)
     except gym.error.DeprecatedEnv as err:
         raise QLearnError(f"env_id {env_id!r} is deprecated: {err}") from None
+    except (ImportError, gym.error.DependencyNotInstalled) as err:
+        raise missing_dependency(env_id, err) from None
     except gym.error.Error as err:
         known = toy_text_ids()
         close = difflib.get_close_matches(str(env_id), known, n=1)

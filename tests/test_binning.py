@@ -132,3 +132,18 @@ def test_the_docstring_example_runs():
 
     result = doctest.testmod(binning)
     assert result.attempted > 0 and result.failed == 0
+
+
+def test_any_sequence_of_counts_is_taken_and_a_long_one_is_refused_briefly(cartpole):
+    assert BinObservation(cartpole, range(1, 5), CARTPOLE_RANGES).bins == (1, 2, 3, 4)
+    assert BinObservation(cartpole, np.array([2, 2, 3, 3]), CARTPOLE_RANGES).bins == (2, 2, 3, 3)
+    with pytest.raises(QLearnError) as err:
+        BinObservation(cartpole, (2,) * 10_000, CARTPOLE_RANGES)
+    assert "got 10,000: (2, 2, 2, 2, 2, 2, 2, 2, ...)" in str(err.value) and len(str(err.value)) < 200
+
+
+def test_a_nan_observation_falls_in_no_bin(cartpole):
+    env = BinObservation(cartpole, 3, CARTPOLE_RANGES)
+    with pytest.raises(QLearnError, match=r"observation \[0.0, nan, 0.0, 0.0\] holds NaN"):
+        env.cell([0.0, float("nan"), 0.0, 0.0])
+    assert env.cell([0.0, float("inf"), 0.0, 0.0]) == env.cell([0.0, 1e9, 0.0, 0.0])  # inf: the edge bin

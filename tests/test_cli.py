@@ -184,3 +184,23 @@ def test_an_env_option_reaches_the_environment_and_the_run_folder(tmp_path):
     assert json.loads((folder / "config.json").read_text())["env_options"] == {"is_slippery": False}
     assert json.loads((folder / "summary.json").read_text())["env_options"] == {"is_slippery": False}
     assert iio.imread(folder / "greedy_path.gif", index=None).shape[0] == 7  # start + 6 steps
+
+
+def test_env_option_tuples_and_their_refusals():
+    from qlearn_helpers import QLearnError
+    from qlearn_helpers.command.cli import env_options
+
+    assert env_options(["reward_schedule=1,0,0", "bins=(6,6,8,8)", "desc=[SF, FG]", "one=6,", "none=()"]) == {
+        "reward_schedule": (1, 0, 0), "bins": (6, 6, 8, 8), "desc": ("SF", "FG"), "one": (6,), "none": ()}
+    with pytest.raises(QLearnError, match="env option bins is given twice"):
+        env_options(["bins=6", "bins=8"])
+    with pytest.raises(QLearnError, match=r"'\(1,,0\)' has an empty item"):
+        env_options(["reward_schedule=(1,,0)"])
+
+
+def test_the_help_names_the_publish_flag_and_every_exit_status(capsys):
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(["train", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "--publish" in text and "model card" in text
+    assert "1 a failure once training started" in text and "2 a bad value" in text

@@ -115,3 +115,50 @@ def test_the_command_line_way_the_refusal_names_trains_cartpole(tmp_path, capsys
     assert status == 0 and "over 100 greedy episodes" in capsys.readouterr().out
     [run] = tmp_path.glob("*-CartPole-v1-*")
     assert (run / "q_table.npy").exists()
+
+
+@pytest.mark.parametrize("env_id, options, words", [
+    ("MountainCar-v0", {"goal_velocity": "abc"}, "goal_velocity must be a number, got 'abc'"),
+    ("FrozenLake-v1", {"reward_schedule": (1, 0)}, "must hold 3 values such as 1,0,0, got (1, 0)"),
+    ("FrozenLake-v1", {"reward_schedule": "1,0,0"}, "must be 3 values such as 1,0,0"),
+    ("FrozenLake-v1", {"map_name": 5}, "map_name must be text, got 5"),
+    ("FrozenLake-v1", {"desc": ["SFX", "FFG"]}, "must be rows of equal length made of S"),
+    ("FrozenLake-v1", {"desc": ["FF", "FG"]}, "with an S"),
+    ("FrozenLake-v1", {"max_episode_steps": 2.5}, "max_episode_steps must be an integer, got 2.5"),
+    ("CliffWalking-v1", {"disable_env_checker": 1}, "must be true or false (or none), got 1"),
+    ("MaximizationBias-v0", {"std": float("inf")}, "std must be a finite number, got inf"),
+])
+def test_options_are_checked_against_the_worlds_signature(env_id, options, words):
+    with pytest.raises(QLearnError) as err:
+        make_env(env_id, **options)
+    assert words in str(err.value)
+
+
+def test_options_of_the_right_kinds_are_taken():
+    lake = make_env("FrozenLake-v1", reward_schedule=[2, 0, -1], desc=("SF", "HG"), max_episode_steps=7,
+                    disable_env_checker=True, is_slippery=False)
+    assert lake.unwrapped.reward_range == (-1, 2) and lake.spec.max_episode_steps == 7
+    assert make_env("MountainCar-v0", goal_velocity=0.01, bins=4).unwrapped.goal_velocity == 0.01
+
+
+def test_a_random_lake_is_refused_unseeded_and_drawn_from_a_seed():
+    from qlearn_helpers.worlds import seeded_options
+
+    with pytest.raises(QLearnError, match="random map that no seed fixes"):
+        make_env("FrozenLake8x8-v1", map_name=None)
+    drawn = seeded_options("FrozenLake8x8-v1", {"map_name": None}, seed=3)
+    assert drawn == seeded_options("FrozenLake8x8-v1", {"map_name": None}, seed=3) != \
+        seeded_options("FrozenLake8x8-v1", {"map_name": None}, seed=4)
+    assert make_env("FrozenLake8x8-v1", **drawn).observation_space.n == 64
+    assert seeded_options("FrozenLake-v1", {"is_slippery": False}, seed=3) == {"is_slippery": False}
+    assert seeded_options("CliffWalking-v1", {}, seed=3) == {}
+
+
+def test_a_missing_module_names_what_to_install():
+    from qlearn_helpers.worlds import missing_dependency
+
+    err = ModuleNotFoundError("No module named 'jax'", name="jax")
+    assert str(missing_dependency("x-v0", err)) == "x-v0 needs jax, which is not installed: " \
+                                                   "pip install 'gymnasium[jax]'"
+    err = ModuleNotFoundError("No module named 'flashy'", name="flashy.core")
+    assert str(missing_dependency("x-v0", err)).endswith("pip install flashy")

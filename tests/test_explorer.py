@@ -152,7 +152,7 @@ def test_epsilon_bounds_are_put_in_order():
 def test_a_control_change_retrains_and_redraws(monkeypatch):
     calls = []
     real = ex.retrain
-    monkeypatch.setattr(ex, "retrain", lambda s: calls.append(s.config.learning_rate) or real(s))
+    monkeypatch.setattr(ex, "retrain", lambda s, **kw: calls.append(s.config.learning_rate) or real(s, **kw))
     explorer = ex.Explorer(runs=2, n_training_episodes=100)
     before = explorer.picture.value
     explorer.controls["learning_rate"].value = 0.9
@@ -165,7 +165,7 @@ def test_a_control_change_retrains_and_redraws(monkeypatch):
 def test_choosing_a_world_loads_its_tuned_config_and_retrains_once(monkeypatch, world):
     calls = []
     real = ex.retrain
-    monkeypatch.setattr(ex, "retrain", lambda s: calls.append(s) or real(s))
+    monkeypatch.setattr(ex, "retrain", lambda s, **kw: calls.append(s) or real(s, **kw))
     monkeypatch.setattr(ex, "MAX_SLIDER_EPISODES", 100)  # keep the retraining short
     explorer = ex.Explorer(runs=1)
     explorer.controls["world"].value = world
@@ -221,3 +221,39 @@ def test_the_things_chapter_9_asks_to_try_do_what_it_says():
     assert not result.episode_returns.any()
     assert 0 < evaluation("FrozenLake, not slippery", decay_rate=0.01) < 1
 
+
+
+@pytest.mark.parametrize("runs", [3, 30])  # one by one, and in lockstep
+def test_a_budgeted_training_is_exactly_the_training_of_the_episodes_that_fitted(runs):
+    from qlearn_helpers.course.many_runs import train_many
+
+    config = WORLDS["Taxi"].config.replace(n_training_episodes=5_000, max_epsilon=1.0, min_epsilon=1.0,
+                                           decay_rate=0.0)
+    for algorithm in ("q_learning", "sarsa", "double_q_learning"):
+        budgeted = train_many(config.env_id, config, runs, algorithm, seconds=0.3)
+        episodes = budgeted.episode_returns.shape[1]
+        assert 1 <= episodes < 5_000 and budgeted.episode_lengths.shape == (runs, episodes)
+        plain = train_many(config.env_id, config.replace(n_training_episodes=episodes), runs, algorithm)
+        for name in ("Qtables", "episode_returns", "episode_lengths"):
+            assert np.array_equal(getattr(budgeted, name), getattr(plain, name)), (algorithm, name)
+
+
+def test_within_the_budget_nothing_changes_and_the_line_says_so():
+    s = settings(n_training_episodes=100)
+    budgeted, _ = ex.retrain(s, seconds=60)
+    plain, _ = ex.retrain(s)
+    assert np.array_equal(budgeted.Qtables, plain.Qtables)
+    explorer = ex.Explorer(runs=2, n_training_episodes=100)
+    assert f"(budget {ex.TRAINING_SECONDS:g} s)" in explorer.status.value
+
+
+def test_a_refused_value_sets_every_control_back(monkeypatch):
+    explorer = ex.Explorer(runs=2, n_training_episodes=100)
+    good = explorer.settings()
+    explorer.holding = True  # two controls changed from code, the second one bad
+    explorer.controls["learning_rate"].value = 0.9
+    explorer.holding = False
+    explorer.controls["discount_factor"].value = float("nan")
+    assert "refused" in explorer.status.value and "discount_factor must be a finite number" in \
+        explorer.status.value
+    assert explorer.settings() == good

@@ -1,4 +1,4 @@
-"""The train command under bad input and faults (issue 11): refuse early, never hang, never lose a run.
+"""The train command under bad input and faults (issues 11, 20): refuse early, never hang, never lose a run.
 
 Every case runs the real command (in this process through `main`, or as a
 subprocess when signals, HOME or imports are what is tested) and checks the exit
@@ -7,8 +7,10 @@ only ever talks to local ports: a closed one (9) or one that accepts and never
 answers. Time bounds are generous; they catch a hang, not a slow machine.
 """
 
+import importlib.util
 import json
 import os
+import shlex
 import signal
 import socket
 import subprocess
@@ -21,7 +23,8 @@ import imageio.v3 as iio
 import numpy as np
 import pytest
 
-from qlearn_helpers.command.cli import main
+from qlearn_helpers.command import cli
+from qlearn_helpers.command.cli import MAX_GIF_FRAMES, main
 from qlearn_helpers.command.run_folder import RunFolder
 from qlearn_helpers.command.signals import Signals, Stopped
 
@@ -148,7 +151,30 @@ def refused(capsys, argv, out):
      "env_id 'Pendulum-v1' has Box observations and Box actions"),
     (["--env", "Blackjack-v1"], "observes a tuple, Tuple(Discrete(32), Discrete(11), Discrete(2))"),
     (["--env-option", "render_mode=human"], "render_mode is chosen by the command"),
-    (["--env", "FrozenLake-v1", "--env-option", "map_name=9x9"], "env option refused by FrozenLake-v1"),
+    (["--env", "FrozenLake-v1", "--env-option", "map_name=9x9"],
+     "env option map_name of FrozenLake-v1 must be one of 4x4, 8x8 (or none with a desc), got '9x9'"),
+    # Options a world cannot take, by its signature's types: refused before training (issue 20).
+    (["--env", "MountainCar-v0", "--env-option", "bins=8", "--env-option", "goal_velocity=abc"],
+     "env option goal_velocity must be a number, got 'abc'"),
+    (["--env", "FrozenLake-v1", "--env-option", "reward_schedule=abc"],
+     "env option reward_schedule must be 3 values such as 1,0,0, got 'abc'"),
+    (["--env", "FrozenLake-v1", "--env-option", "reward_schedule=(1,0)"],
+     "env option reward_schedule must hold 3 values such as 1,0,0, got (1, 0)"),
+    (["--env", "FrozenLake-v1", "--env-option", "reward_schedule=1,x,0"],
+     "env option reward_schedule[1] must be a finite number, got 'x'"),
+    (["--env", "FrozenLake-v1", "--env-option", "desc=SFF,FH"],
+     "env option desc of FrozenLake-v1 must be rows"),
+    (["--env", "FrozenLake-v1", "--env-option", "reward_schedule=(1,,0)"], "has an empty item"),
+    (["--env", "FrozenLake-v1", "--env-option", "disable_env_checker=maybe"],
+     "env option disable_env_checker must be true or false (or none), got 'maybe'"),
+    (["--env-option", "max_episode_steps=0"], "env option max_episode_steps must be an integer in [1,"),
+    (["--env", "MaximizationBias-v0", "--env-option", "n_actions_b=2.5"],
+     "env option n_actions_b must be an integer, got 2.5"),
+    (["--env-option", "is_slippery=true", "--env-option", "is_slippery=false"],
+     "env option is_slippery is given twice (True and False); give it once"),
+    (["--env", "CartPole-v1", "--env-option", "bins=6,6,6"],
+     "bins must be one number or 4 of them, one per observation dimension; got 3: (6, 6, 6)"),
+    (["--env", "CartPole-v1", "--env-option", "bins=56"], "a Q-table may hold at most 10,000,000 cells"),
     (["--env", "this:Nothing-v0"], "names a module to import"),
     (["--env", "Nowhere-v3"], "Toy-text ids"),
     (["--algorithm", "monte_carlo"], "invalid choice"),
@@ -190,6 +216,10 @@ def refused_out(capsys, out):
     ({"WANDB_MODE": None}, ["--wandb", "online"], "needs a key: run `wandb login`"),
     ({"WANDB_MODE": None, "WANDB_API_KEY": "garbage"}, ["--wandb", "online"], "malformed"),
     ({"WANDB_MODE": None, "WANDB_API_KEY": KEY}, ["--wandb", "online"], f"no answer from {CLOSED}"),
+    ({"WANDB_MODE": None, "WANDB_API_KEY": "é" * 40}, ["--wandb", "online"],
+     "malformed: it may only hold ASCII letters"),
+    ({"WANDB_MODE": None, "WANDB_API_KEY": "k" * 100_000}, ["--wandb", "online"],
+     "malformed: it has 100,000 characters, W&B keys have at most 4,096"),
 ])
 def test_wandb_settings_that_cannot_work_are_refused_before_training(capsys, monkeypatch, empty_out,
                                                                     tmp_path, env, argv, words):
@@ -472,6 +502,245 @@ def test_a_real_signal_during_a_write_waits_until_the_file_is_complete(tmp_path)
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # handlers restored
 
 
+# ---------------------------------------------------------------- memory and time stay bounded
+
+def test_a_greedy_path_stuck_in_place_gives_a_short_gif_and_a_note(home, tmp_path):
+    out = tmp_path / "runs"
+    proc, seconds = run_cli("--discount-factor", "0", "--max-steps", "3000", "--episodes", "20",
+                            "--eval-episodes", "5",
+                            "--no-progress", "--wandb", "disabled", "--out", str(out), env=cli_env(home))
+    assert proc.returncode == 0, proc.stderr
+    [note] = lines(proc.stderr)
+    assert note.startswith("note: the GIF stopped after") and "came back to state" in note and "loop" in note
+    folder = the_folder(out)
+    frames = iio.imread(folder / "greedy_path.gif", index=None)
+    assert 2 <= len(frames) <= 49  # at most every state once, then the repeat
+    assert summary_of(folder)["gif_note"] == note
+    assert seconds < 120
+
+
+def test_gif_frames_are_capped_where_the_path_cannot_be_told_to_loop(tmp_path):
+    from qlearn_helpers import Config
+
+    with Signals() as signals:
+        run = RunFolder(tmp_path, signals, {})
+        config = Config(n_training_episodes=1, max_steps=5000, discount_factor=0.0)
+        path, frames, note = cli.write_gif(run, config,
+                                           {"is_slippery": True}, np.zeros((48, 4)))
+    assert frames == MAX_GIF_FRAMES
+    assert note == f"note: the GIF stopped at max_frames={MAX_GIF_FRAMES} before the episode ended"
+    assert len(iio.imread(path, index=None)) <= MAX_GIF_FRAMES
+
+
+class HalfWorkingServer:
+    """A local W&B stand-in: it accepts the key (the viewer query) and its telemetry, then refuses the run."""
+
+    def __init__(self):
+        from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+
+        asked = self.asked = []
+
+        class Handler(BaseHTTPRequestHandler):
+            def do_POST(self):
+                body = self.rfile.read(int(self.headers.get("Content-Length") or 0))
+                asked.append(self.path)
+                if self.path.startswith("/sdk/otel/"):
+                    code, out = 200, b""
+                elif b"viewer" in body and b"mutation" not in body:
+                    code, out = 200, json.dumps({"data": {"viewer": {"id": "me"}}}).encode()
+                else:
+                    code, out = 403, b'{"errors": [{"message": "permission denied"}]}'
+                self.send_response(code)
+                self.send_header("Content-Length", str(len(out)))
+                self.end_headers()
+                self.wfile.write(out)
+
+            def log_message(self, *args):
+                pass
+
+        self.server = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
+        self.url = f"http://127.0.0.1:{self.server.server_port}"
+        threading.Thread(target=self.server.serve_forever, daemon=True).start()
+
+
+def test_a_server_that_refuses_the_run_after_training_gets_an_offline_copy(home, tmp_path):
+    server = HalfWorkingServer()
+    out = tmp_path / "runs"
+    try:
+        proc, seconds = run_cli(*TINY, "--episodes", "300", "--seed", "5", "--wandb", "online",
+                                "--out", str(out),
+                                env=cli_env(home, WANDB_MODE=None, WANDB_API_KEY=KEY,
+                                            WANDB_BASE_URL=server.url))
+    finally:
+        server.server.shutdown()
+    assert proc.returncode == 0, proc.stderr
+    [note] = lines(proc.stderr)
+    assert note.startswith("note: W&B online failed (") and note.endswith("saving the W&B run offline")
+    folder = the_folder(out)
+    assert_complete(folder)
+    assert summary_of(folder)["wandb_mode"] == "offline" and "wandb sync" in proc.stdout
+    assert server.asked.count("/graphql") >= 3  # asked before training, again after, then refused
+    assert seconds < 120
+
+
+# ---------------------------------------------------------------- streams that cannot be written
+
+def test_a_closed_stdout_pipe_keeps_the_finished_run(home, tmp_path):
+    """`qlearn train ... | head -1`, unbuffered: the reader goes after the first line."""
+    out = tmp_path / "runs"
+    proc = subprocess.Popen([sys.executable, "-m", "qlearn_helpers", "train", *TINY, "--wandb", "offline",
+                             "--out", str(out)], env=cli_env(home, PYTHONUNBUFFERED="1"),
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, stdin=subprocess.DEVNULL)
+    first = proc.stdout.readline()
+    proc.stdout.close()  # what head does after its line
+    stderr = proc.stderr.read().decode()
+    assert proc.wait(timeout=120) == 0, stderr
+    assert first.startswith(b"mean_reward=") and "Traceback" not in stderr and "Broken pipe" not in stderr
+    folder = the_folder(out)
+    assert_complete(folder)
+    summary = summary_of(folder)
+    assert summary["mean_reward"] is not None and summary["not_done"] == [] and not summary["interrupted"]
+
+
+@pytest.mark.parametrize("stream", ["stdout", "stderr"])
+def test_a_full_stdout_or_stderr_keeps_the_finished_run(home, tmp_path, stream):
+    """>/dev/full and 2>/dev/full (the progress bar on, so stderr is written all along)."""
+    out = tmp_path / "runs"
+    with open("/dev/full", "w") as full:
+        proc = subprocess.run([sys.executable, "-m", "qlearn_helpers", "train", "--episodes", "30",
+                               "--seed", "3", "--wandb", "offline", "--out", str(out)],
+                              env=cli_env(home), stdin=subprocess.DEVNULL, timeout=120,
+                              capture_output=False, **{stream: full},
+                              **{"stderr" if stream == "stdout" else "stdout": subprocess.PIPE})
+    other = (proc.stderr if stream == "stdout" else proc.stdout).decode()
+    assert proc.returncode == 0, other
+    assert "Traceback" not in other and "Errno" not in other
+    folder = the_folder(out)
+    assert_complete(folder)
+    summary = summary_of(folder)
+    assert summary["mean_reward"] is not None and summary["not_done"] == [] and summary["gif_frames"] > 0
+
+
+@pytest.fixture
+def tiny_disk(tmp_path):
+    """A tmpfs of 8 KB (two pages: config.json and summary.json fill it); root only."""
+    disk = tmp_path / "disk"
+    disk.mkdir()
+    if not AS_ROOT or subprocess.run(["mount", "-t", "tmpfs", "-o", "size=8k", "tmpfs", str(disk)],
+                                     capture_output=True).returncode:
+        pytest.skip("needs root and mount to make a full disk")
+    yield disk
+    subprocess.run(["umount", str(disk)], check=True)
+
+
+def test_a_full_disk_names_the_file_and_the_summary_keeps_the_training(home, tiny_disk):
+    proc, _ = run_cli(*TINY, "--wandb", "disabled", "--out", str(tiny_disk), env=cli_env(home))
+    assert proc.returncode == 1, proc.stderr
+    [line] = lines(proc.stderr)
+    assert "Traceback" not in line
+    assert line.startswith("qlearn train: error during training: cannot write ") and \
+        "q_table.npy: No space left on device" in line
+    folder = the_folder(tiny_disk)
+    summary = summary_of(folder)  # rewritten over its last version: no room for a new file
+    assert summary["episodes_trained"] == 30 and summary["env_steps"] > 0
+    assert summary["failed"]["step"] == "training" and "q_table.npy" in summary["failed"]["error"]
+    assert_no_partial_files(folder)
+
+
+def strict_json(path):
+    def refuse(constant):
+        raise ValueError(f"{path.name} holds {constant}, which strict JSON does not allow")
+    return json.loads(path.read_text(), parse_constant=refuse)
+
+
+def test_env_options_are_kept_as_strict_json(capsys, tmp_path):
+    status = main(["train", "--out", str(tmp_path), *TINY, "--wandb", "disabled", "--env", "FrozenLake-v1",
+                   "--env-option", "success_rate=0.5", "--env-option", "is_slippery=true"])
+    assert status == 0, capsys.readouterr().err
+    folder = the_folder(tmp_path)
+    assert strict_json(folder / "config.json")["env_options"] == {"success_rate": 0.5, "is_slippery": True}
+    assert strict_json(folder / "summary.json")["env_options"] == {"success_rate": 0.5, "is_slippery": True}
+
+
+# ---------------------------------------------------------------- signals at the very start and end
+
+def test_ctrl_c_while_the_file_list_prints_keeps_the_complete_folder(home, tmp_path):
+    """stdout is a pipe nobody reads: the command blocks printing the list, then gets Ctrl-C."""
+    import fcntl
+
+    out = tmp_path / "runs"
+    read_end, write_end = os.pipe()
+    # One write fills the pipe but for room for the mean_reward line (a later write can only join
+    # the last page of a pipe): the command then blocks as it prints the list of files.
+    os.write(write_end, b"x" * (fcntl.fcntl(write_end, 1032) - 120))  # 1032: F_GETPIPE_SZ
+    proc = subprocess.Popen([sys.executable, "-m", "qlearn_helpers", "train", *TINY, "--wandb", "disabled",
+                             "--out", str(out)], env=cli_env(home, PYTHONUNBUFFERED="1"), stdout=write_end,
+                            stderr=(tmp_path / "stderr").open("w"), stdin=subprocess.DEVNULL)
+    os.close(write_end)
+    try:
+        deadline = time.time() + 90
+        while not list(out.glob("*/summary.json")) or summary_of(the_folder(out))["not_done"]:
+            assert proc.poll() is None, "the command ended before its run was complete"
+            assert time.time() < deadline, "the run was not complete within 90 s"
+            time.sleep(0.05)
+        time.sleep(1.0)  # now blocked writing the list
+        assert proc.poll() is None, "the command did not block: the pipe had room for the list"
+        proc.send_signal(signal.SIGINT)
+        time.sleep(0.5)
+        with os.fdopen(read_end, "rb") as reader:  # let it finish printing
+            read_end = None
+            printed = reader.read()
+        status = proc.wait(timeout=60)
+    finally:
+        if read_end is not None:
+            os.close(read_end)
+        proc.kill()
+    stderr = (tmp_path / "stderr").read_text()
+    assert status == 0, stderr
+    assert "nothing kept" not in stderr and "Traceback" not in stderr
+    assert printed.rstrip().endswith(b"training_error.png")
+    summary = summary_of(the_folder(out))
+    assert summary["not_done"] == [] and not summary["interrupted"]
+
+
+def test_a_signal_as_the_last_step_is_recorded_is_no_interruption(capsys, monkeypatch, tmp_path):
+    written = RunFolder.write
+
+    def write_then_signal(self, name, write):
+        path = written(self, name, write)
+        if name == "summary.json" and not self.summary["not_done"]:
+            with self.signals.held():  # as if SIGTERM came while the last summary was written
+                os.kill(os.getpid(), signal.SIGTERM)
+                time.sleep(0.1)
+        return path
+
+    monkeypatch.setattr(RunFolder, "write", write_then_signal)
+    status = main(["train", "--out", str(tmp_path), *TINY, "--wandb", "disabled"])
+    captured = capsys.readouterr()
+    assert status == 0, captured.err
+    assert "interrupted" not in captured.err and "run folder:" in captured.out
+    summary = summary_of(the_folder(tmp_path))
+    assert summary["not_done"] == [] and summary["interrupted"] is False
+
+
+def test_ctrl_c_during_the_start_up_imports_is_one_line(home, tmp_path):
+    out = tmp_path / "runs"
+    proc = start_cli(*TINY, "--wandb", "disabled", "--out", str(out), env=cli_env(home))
+    deadline = time.time() + 60
+    while "numpy" not in Path(f"/proc/{proc.pid}/maps").read_text():  # gymnasium & co. still to come
+        assert time.time() < deadline and proc.poll() is None
+        time.sleep(0.002)
+    stop(proc, signal.SIGINT)
+    status, _, stderr = finish(proc)
+    assert status in (-signal.SIGINT, 130), stderr
+    assert lines(stderr) in (["interrupted while starting; nothing done"],
+                             ["qlearn train: interrupted before training finished anything; nothing kept"])
+    assert not out.exists() or not list(out.iterdir())
+
+
+
+
+
 # ---------------------------------------------------------------- the API refuses in one clear error
 
 def _api_cases():
@@ -526,6 +795,14 @@ def _api_cases():
         (lambda: initialize_q_table(10**12, 4), "state_space must be an integer in [1, 10,000,000]"),
         (lambda: initialize_q_table(10**5, 10**3), "a Q-table may hold at most 10,000,000 cells"),
         (lambda: Config(eval_seed=range(10**9), n_eval_episodes=1), "eval_seed must hold at most 1,000,000"),
+        (lambda: make_env("MountainCar-v0", bins=(6, 5)).cell([float("nan"), 0.0]),
+         "observation [nan, 0.0] holds NaN, which falls in no bin"),
+        (lambda: make_env("CartPole-v1", bins=(2,) * 10_000),
+         "bins must be one number or 4 of them, one per observation dimension; got 10,000: "
+         "(2, 2, 2, 2, 2, 2, 2, 2, ...)"),
+        (lambda: make_env("FrozenLake-v1", reward_schedule="(1,0,0)"), "reward_schedule must be 3 values"),
+        (lambda: make_env("MountainCar-v0", goal_velocity="abc"), "goal_velocity must be a number"),
+        (lambda: make_env("FrozenLake-v1", disable_env_checker="maybe"), "must be true or false"),
     ]
 
 
@@ -536,7 +813,7 @@ def test_the_api_refuses_bad_input_quickly_with_one_clear_error():
         started = time.perf_counter()
         with pytest.raises(QLearnError) as caught:
             call()
-        assert words in str(caught.value)
+        assert words in str(caught.value) and len(str(caught.value)) < 1_000
         assert time.perf_counter() - started < 10, f"{words!r} took too long to refuse"
 
 
@@ -570,3 +847,304 @@ def test_an_empty_wandb_mode_counts_as_unset(home, tmp_path):
     folder = the_folder(out)
     assert_complete(folder)
     assert summary_of(folder)["wandb_mode"] == "offline"  # no key: what auto does with it unset
+
+
+# ---------------------------------------------------------------- a world that raises loses nothing
+
+BREAKING_WORLD = '''
+import sys
+
+import gymnasium as gym
+from gymnasium.envs.toy_text.cliffwalking import CliffWalkingEnv
+
+
+class Breaking(CliffWalkingEnv):
+    """CliffWalking that raises once it has taken `after` steps in all, or at every reset."""
+
+    def __init__(self, after=10**9, on_reset=False, **kwargs):
+        super().__init__(**kwargs)
+        self.after, self.on_reset, self.steps = after, on_reset, 0
+
+    def reset(self, **kwargs):
+        if self.on_reset:
+            raise ValueError("the world could not start")
+        return super().reset(**kwargs)
+
+    def step(self, action):
+        self.steps += 1
+        if self.steps > self.after:
+            raise RuntimeError(f"the simulator broke\\nafter step {self.after}")
+        return super().step(action)
+
+
+gym.register("Breaking-v0", entry_point=Breaking)
+from qlearn_helpers.command.cli import main
+
+sys.exit(main(["train", *sys.argv[1:]]))
+'''
+
+
+def run_breaking(tmp_path, home, *args):
+    """The real command on Breaking-v0, a world registered by the process that runs it."""
+    out = tmp_path / "runs"
+    proc = subprocess.run([sys.executable, "-c", BREAKING_WORLD, "--env", "Breaking-v0", "--no-progress",
+                           "--seed", "3", "--out", str(out), *args], env=cli_env(home),
+                          capture_output=True, text=True, timeout=120, stdin=subprocess.DEVNULL)
+    return proc, out
+
+
+def test_a_world_that_raises_in_training_keeps_every_finished_episode(home, tmp_path):
+    proc, out = run_breaking(tmp_path, home, "--episodes", "500", "--env-option", "after=3000",
+                             "--wandb", "disabled")
+    assert proc.returncode == 1, proc.stderr
+    [line] = lines(proc.stderr)
+    folder = the_folder(out)
+    summary = summary_of(folder)
+    failed = summary["failed"]
+    assert failed["step"] == "training" and failed["error"] == ("RuntimeError: the simulator broke after "
+                                                                "step 3000")
+    episodes = summary["episodes_trained"]
+    assert 0 < episodes == failed["episode"] - 1 and summary["env_steps"] <= 3000
+    assert line == (f"qlearn train: error: the world raised in episode {failed['episode']} of training "
+                    f"({failed['error']}); {folder} keeps the {episodes} finished episodes: q_table.npy, "
+                    "the plots and summary.json")
+    assert summary["not_done"] == ["training", "evaluation", "gif", "wandb"] and not summary["interrupted"]
+    Q = np.load(folder / "q_table.npy")
+    assert Q.shape == (48, 4) and Q.any(), "the table holds what the finished episodes learned"
+    for png in ("episode_reward.png", "episode_length.png", "training_error.png"):
+        assert (folder / png).read_bytes()[:4] == b"\x89PNG"
+    assert not (folder / "greedy_path.gif").exists()
+    assert_no_partial_files(folder)
+
+
+def test_a_world_that_raises_at_once_keeps_the_table_and_the_summary(home, tmp_path):
+    proc, out = run_breaking(tmp_path, home, "--episodes", "50", "--env-option", "on_reset=true",
+                             "--wandb", "offline")
+    assert proc.returncode == 1, proc.stderr
+    [line] = lines(proc.stderr)
+    assert line.endswith("keeps the 0 finished episodes: q_table.npy and summary.json")
+    folder = the_folder(out)
+    summary = summary_of(folder)
+    assert summary["failed"] == {"step": "training", "episode": 1,
+                                 "error": "ValueError: the world could not start"}
+    assert {p.name for p in folder.iterdir()} == {"config.json", "q_table.npy", "summary.json"}
+
+
+def test_a_world_that_raises_in_evaluation_keeps_the_training(home, tmp_path):
+    # 5 episodes take at most 495 steps; the same world then evaluates and breaks at step 600.
+    proc, out = run_breaking(tmp_path, home, "--episodes", "5", "--env-option", "after=600",
+                             "--wandb", "disabled")
+    assert proc.returncode == 1, proc.stderr
+    [line] = lines(proc.stderr)
+    folder = the_folder(out)
+    assert line.startswith("qlearn train: error during evaluation: RuntimeError: the simulator broke ")
+    assert f"{folder} keeps what was finished" in line
+    summary = summary_of(folder)
+    assert summary["episodes_trained"] == 5 and summary["not_done"] == ["evaluation", "plots", "gif", "wandb"]
+    assert summary["failed"]["step"] == "evaluation" and (folder / "q_table.npy").is_file()
+
+
+def test_tuples_and_per_dimension_bins_reach_the_world(capsys, tmp_path):
+    status = main(["train", "--out", str(tmp_path / "lake"), *TINY, "--wandb", "disabled", "--env",
+                   "FrozenLake-v1", "--env-option", "reward_schedule=(1,0,0)",
+                   "--env-option", "is_slippery=false"])
+    assert status == 0, capsys.readouterr().err
+    lake = the_folder(tmp_path / "lake")
+    assert json.loads((lake / "config.json").read_text())["env_options"]["reward_schedule"] == [1, 0, 0]
+    status = main(["train", "--out", str(tmp_path / "pole"), *TINY, "--wandb", "disabled", "--env",
+                   "CartPole-v1", "--env-option", "bins=1,1,6,3"])
+    assert status == 0, capsys.readouterr().err
+    assert np.load(the_folder(tmp_path / "pole") / "q_table.npy").shape == (18, 2)
+
+
+# ---------------------------------------------------------------- one line for a world that cannot be made
+
+@pytest.mark.parametrize("env_id, module, words", [
+    ("LunarLander-v3", "Box2D", 'Box2D is not installed, you can install it by run `pip install swig` '
+                                'followed by `pip install "gymnasium[box2d]"`'),
+    ("CarRacing-v3", "Box2D", 'pip install "gymnasium[box2d]"'),
+    ("phys2d/CartPole-v1", "jax", "phys2d/CartPole-v1 needs jax, which is not installed: "
+                                  "pip install 'gymnasium[jax]'"),
+    ("tabular/CliffWalking-v0", "jax", "needs jax, which is not installed: pip install 'gymnasium[jax]'"),
+])
+def test_a_world_without_its_optional_dependency_is_one_line(capsys, empty_out, env_id, module, words):
+    if importlib.util.find_spec(module):
+        pytest.skip(f"{module} is installed here")
+    assert words in refused(capsys, ["--env", env_id, "--wandb", "disabled"], empty_out)
+    from qlearn_helpers import QLearnError, make_env
+
+    with pytest.raises(QLearnError, match="install"):
+        make_env(env_id)
+
+
+# ---------------------------------------------------------------- seeded or refused: random maps
+
+def test_a_random_lake_map_is_drawn_from_the_seed_and_recorded(home, tmp_path):
+    runs = []
+    for seed in (7, 7, 8):
+        out = tmp_path / f"runs{len(runs)}"
+        proc, _ = run_cli("--env", "FrozenLake-v1", "--env-option", "map_name=none", "--episodes", "200",
+                          "--seed", str(seed), "--no-progress", "--wandb", "disabled", "--out", str(out),
+                          env=cli_env(home))
+        assert proc.returncode == 0, proc.stderr
+        folder = the_folder(out)
+        desc = json.loads((folder / "config.json").read_text())["env_options"]["desc"]
+        assert lines(proc.stderr)[0] == (f"note: FrozenLake-v1's random map is drawn from --seed {seed} "
+                                         f"(desc={','.join(desc)}, kept in config.json)")
+        runs.append((desc, np.load(folder / "q_table.npy"), (folder / "greedy_path.gif").read_bytes()))
+    (desc_a, q_a, gif_a), (desc_b, q_b, gif_b), (desc_c, _, _) = runs
+    assert desc_a == desc_b != desc_c and len(desc_a) == 8
+    assert np.array_equal(q_a, q_b) and gif_a == gif_b  # the same map in training, evaluation and GIF
+
+
+def test_the_api_refuses_an_unseeded_random_map_and_says_how_to_pass_one():
+    from qlearn_helpers import QLearnError, make_env
+
+    with pytest.raises(QLearnError, match=r"random map that no seed fixes.*desc=.*generate_random_map"):
+        make_env("FrozenLake-v1", map_name=None)
+    assert make_env("FrozenLake-v1", map_name=None, desc=["SF", "FG"]).observation_space.n == 4
+
+
+# ---------------------------------------------------------------- out: links, long paths
+
+def test_links_that_lead_nowhere_are_named(capsys, tmp_path):
+    (tmp_path / "dangling").symlink_to(tmp_path / "missing")
+    (tmp_path / "loop1").symlink_to(tmp_path / "loop2")
+    (tmp_path / "loop2").symlink_to(tmp_path / "loop1")
+    assert (f"{tmp_path / 'dangling'} is a symbolic link to {tmp_path / 'missing'}, which does not exist"
+            in refused_out(capsys, tmp_path / "dangling"))
+    below = refused_out(capsys, tmp_path / "dangling" / "a")
+    assert f"{tmp_path / 'dangling'} is a symbolic link to" in below
+    assert "is a symbolic link that loops back on itself" in refused_out(capsys, tmp_path / "loop1")
+
+
+def test_an_out_too_long_for_the_runs_files_is_refused_before_training(capsys, tmp_path):
+    deep = tmp_path.joinpath(*["d" * 200] * ((4_020 - len(str(tmp_path))) // 201))
+    err = refused_out(capsys, deep)
+    assert "out: the run folder's path has" in err and "choose a shorter --out" in err
+    assert not list(deep.iterdir())
+
+
+def test_a_file_name_too_long_is_named_not_masked_by_the_cleanup(tmp_path):
+    with Signals() as signals:
+        run = RunFolder(tmp_path, signals, {})
+        with pytest.raises(OSError, match=f"cannot write {tmp_path / ('x' * 250)}: File name too long"):
+            run.write("x" * 250, lambda f: f.write(b"never"))
+    assert list(tmp_path.iterdir()) == []
+
+
+# ---------------------------------------------------------------- printed commands are safe to paste
+
+@pytest.mark.parametrize("name", ["with space", "$(touch pwned)", "it's; `touch pwned`"])
+def test_the_printed_sync_and_sweep_lines_are_safe_to_paste(home, tmp_path, name):
+    out = tmp_path / name
+    proc, _ = run_cli(*TINY, "--wandb", "offline", "--out", str(out), env=cli_env(home))
+    assert proc.returncode == 0, proc.stderr
+    [line] = [line for line in lines(proc.stdout) if line.startswith("W&B run saved offline")]
+    sync = line.split("upload it with: ", 1)[1]
+    [offline] = (the_folder(out) / "wandb").glob("offline-run-*")
+    sweep = run_sweeps(str(out) + "/")
+    assert sweep.returncode == 0, sweep.stderr
+    pasted = sweep.stdout.strip().split("start the sweep with: ", 1)[1]
+    for command, argument in [(sync, offline), (pasted, out / "cliffwalking.yaml")]:
+        # The shell runs the line as pasted; `wandb` is a function that prints what it was given.
+        shown = subprocess.run(["bash", "-c", f"wandb() {{ printf '%s\\n' \"$@\"; }}; {command}"],
+                               cwd=tmp_path, capture_output=True, text=True, timeout=30)
+        assert shown.stdout.splitlines()[-1] == str(argument), command
+        assert shlex.split(command)[-1] == str(argument)
+    assert not list(tmp_path.rglob("pwned"))
+
+
+# ---------------------------------------------------------------- no step blocks
+
+def test_a_large_binned_table_goes_to_wandb_as_a_file_quickly(home, tmp_path):
+    # 41^4 cells x 2 actions: 5.6 M values. Logged row by row this took minutes; as a file, seconds.
+    out = tmp_path / "runs"
+    proc, seconds = run_cli("--env", "CartPole-v1", "--env-option", "bins=41", "--episodes", "20",
+                            "--no-progress", "--wandb", "auto", "--out", str(out),
+                            env=cli_env(home, WANDB_MODE=None), timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert lines(proc.stderr) == ["note: W&B keeps 10,000 rows of a table: the run shows the first 10,000 of "
+                                  "the Q-table's 2,825,761 states; the whole table is its artifact file "
+                                  "q_table.npy"]
+    assert seconds < 90
+    folder = the_folder(out)
+    staged = [p for p in (folder / "wandb" / "data" / "artifacts" / "staging").iterdir()
+              if p.stat().st_size == (folder / "q_table.npy").stat().st_size]
+    assert staged and staged[0].read_bytes() == (folder / "q_table.npy").read_bytes()
+
+
+@pytest.mark.parametrize("netrc", ["/dev/zero", "fifo"])
+def test_a_netrc_that_cannot_be_read_costs_auto_a_few_seconds(home, tmp_path, netrc):
+    if netrc == "fifo":
+        netrc = str(tmp_path / "fifo")
+        os.mkfifo(netrc)
+    out = tmp_path / "runs"
+    proc, seconds = run_cli(*TINY, "--wandb", "auto", "--out", str(out),
+                            env=cli_env(home, WANDB_MODE=None, NETRC=netrc), timeout=90)
+    assert proc.returncode == 0, proc.stderr
+    [note] = [line for line in lines(proc.stderr) if "W&B" in line]
+    assert note.startswith("note: W&B runs offline: the netrc file cannot be used (") and netrc in note
+    assert seconds < 60 and summary_of(the_folder(out))["wandb_mode"] == "offline"
+
+
+def test_publish_needs_wandb(capsys, empty_out):
+    assert "--publish logs the agent to W&B, which is disabled here" in refused(
+        capsys, [*TINY, "--wandb", "disabled", "--publish"], empty_out)
+
+
+# ---------------------------------------------------------------- the explorer: bounded, never wedged
+
+def test_a_nan_set_on_a_slider_is_refused_once_and_the_explorer_goes_on():
+    from qlearn_helpers.course.explorer import Explorer
+
+    explorer = Explorer(runs=1, n_training_episodes=50)
+    alpha = explorer.controls["learning_rate"]
+    before = alpha.value
+    alpha.value = float("nan")
+    assert explorer.status.value.startswith("<b>refused</b>: learning_rate must be a finite number, got nan")
+    assert alpha.value == before  # back at the last value that trained
+    alpha.value = 0.9
+    assert explorer.status.value.startswith("<b>greedy evaluation</b>")
+    assert explorer.settings().config.learning_rate == 0.9
+
+
+@pytest.mark.parametrize("world", ["Taxi", "CliffWalking, slippery"])
+def test_an_explorer_change_at_its_worst_trains_about_a_second(world):
+    from qlearn_helpers.course import explorer as ex
+
+    explorer = ex.Explorer(world, "double_q_learning", ex.MAX_RUNS, n_training_episodes=50)
+    controls = explorer.controls
+    explorer.holding = True  # epsilon fixed at 1: every episode a random walk to the step cap
+    controls["decay"].value = False
+    controls["max_epsilon"].value = controls["min_epsilon"].value = 1.0
+    explorer.holding = False
+    started = time.perf_counter()
+    controls["n_training_episodes"].value = ex.MAX_SLIDER_EPISODES  # minutes of work without a budget
+    assert time.perf_counter() - started < 10
+    assert f"of {ex.MAX_SLIDER_EPISODES:,} episodes per run</b>: that is what fits the 1 s budget" in \
+        explorer.status.value
+
+
+# ---------------------------------------------------------------- the sweep command
+
+def test_sweep_refuses_a_name_too_long_and_a_folder_that_does_not_exist(tmp_path):
+    long = tmp_path / ("a" * 300 + ".yaml")
+    proc = run_sweeps(str(long))
+    assert proc.returncode == 2 and lines(proc.stderr) == [f"qlearn sweep: error: cannot write {long}: "
+                                                           "File name too long"]
+    proc = run_sweeps(str(tmp_path / "missing") + "/")
+    assert proc.returncode == 2 and lines(proc.stderr) == [
+        f"qlearn sweep: error: {tmp_path / 'missing'} is not a folder: create it first, or name a .yaml file"]
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_sweep_written_to_a_full_disk_leaves_no_empty_file(tiny_disk):
+    (tiny_disk / "filler").write_bytes(b"\0" * 8192)
+    proc = run_sweeps(str(tiny_disk) + "/")
+    assert proc.returncode == 2 and lines(proc.stderr) == [
+        f"qlearn sweep: error: cannot write {tiny_disk / 'cliffwalking.yaml'}: No space left on device"]
+    assert sorted(p.name for p in tiny_disk.iterdir()) == ["filler"]
+    (tiny_disk / "filler").unlink()
+    proc = run_sweeps(str(tiny_disk) + "/")  # with room again: written, not "exists already"
+    assert proc.returncode == 0, proc.stderr

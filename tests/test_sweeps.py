@@ -60,3 +60,30 @@ def test_the_module_writes_it_from_a_terminal(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "cliffwalking.yaml").read_text() == sweep_config()
     assert f"wandb sweep {tmp_path / 'cliffwalking.yaml'}" in proc.stdout
+
+
+def test_a_path_ending_in_a_slash_is_a_folder_that_must_exist(tmp_path):
+    with pytest.raises(QLearnError, match="is not a folder: create it first"):
+        write_sweep_config(f"{tmp_path / 'missing'}/")
+    assert list(tmp_path.iterdir()) == []
+    assert write_sweep_config(f"{tmp_path}/") == tmp_path / "cliffwalking.yaml"
+
+
+def test_a_failed_write_leaves_no_file_behind(tmp_path, monkeypatch):
+    def full(self, text, **kwargs):  # the first bytes go in, then the disk is full
+        self.write_bytes(text[:10].encode())
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(Path, "write_text", full)
+    with pytest.raises(QLearnError, match="No space left on device"):
+        write_sweep_config(tmp_path)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_printed_command_is_quoted_for_a_shell(tmp_path):
+    folder = tmp_path / "my sweeps $(x)"
+    folder.mkdir()
+    proc = subprocess.run([sys.executable, "-m", "qlearn_helpers", "sweep", str(folder)],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip().endswith(f"wandb sweep '{folder / 'cliffwalking.yaml'}'")

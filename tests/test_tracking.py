@@ -329,3 +329,68 @@ def test_a_colab_that_never_answers_costs_at_most_its_bound(no_credentials, monk
     decided = plan("auto")
     assert decided.mode == "offline" and "no answer within 0.5 s" in decided.note
     assert time.perf_counter() - started < 10
+
+
+def test_keys_are_ascii_and_of_a_bounded_length():
+    assert "ASCII letters" in key_problem("é" * 40)
+    assert "ASCII letters" in key_problem("é" * 20 + ".b.c")  # a token too
+    assert key_problem("k" * 100_000) == "it has 100,000 characters, W&B keys have at most 4,096"
+
+
+@pytest.mark.parametrize("kind", ["/dev/zero", "fifo", "a folder"])
+def test_a_netrc_that_cannot_be_read_is_a_problem_within_the_bound(no_credentials, monkeypatch, tmp_path,
+                                                                   kind):
+    import qlearn_helpers.command.tracking as tracking
+
+    path = {"/dev/zero": "/dev/zero", "fifo": str(tmp_path / "fifo"), "a folder": str(tmp_path)}[kind]
+    if kind == "fifo":
+        os.mkfifo(path)  # opening it for reading waits for a writer, for ever
+    monkeypatch.setenv("NETRC", path)
+    monkeypatch.setattr(tracking, "PROBE_SECONDS", 1.0)
+    started = time.perf_counter()
+    decided = plan("auto")
+    assert decided.mode == "offline" and "the netrc file cannot be used" in decided.note
+    assert path in decided.note
+    with pytest.raises(QLearnError, match="netrc file cannot be used"):
+        plan("online")
+    assert time.perf_counter() - started < 10
+
+
+def test_a_settings_file_that_never_answers_leaves_the_default_server(no_credentials, monkeypatch, tmp_path):
+    import qlearn_helpers.command.tracking as tracking
+
+    monkeypatch.delenv("WANDB_BASE_URL")
+    monkeypatch.setenv("WANDB_CONFIG_DIR", str(tmp_path))
+    os.mkfifo(tmp_path / "settings")
+    monkeypatch.setattr(tracking, "PROBE_SECONDS", 0.5)
+    started = time.perf_counter()
+    assert base_url() == "https://api.wandb.ai" and time.perf_counter() - started < 5
+
+
+def test_the_sync_command_is_quoted_for_a_shell(no_credentials, tmp_path):
+    run = start_run(Config(), "offline", directory=str(tmp_path / "a run; $(touch x)"))
+    try:
+        command = sync_command(run)
+    finally:
+        run.finish()
+    import shlex
+
+    assert shlex.split(command) == ["wandb", "sync", str(run.settings.sync_dir)]
+    assert command.startswith("wandb sync '")
+
+
+def test_a_big_q_table_is_a_file_and_its_table_shows_the_first_rows(no_credentials, tmp_path, capsys):
+    from qlearn_helpers.command.tracking import MAX_TABLE_ROWS, log_results
+
+    Q = np.arange((MAX_TABLE_ROWS + 5) * 2, dtype=float).reshape(-1, 2)
+    run = start_run(Config(), "offline", directory=str(tmp_path))
+    try:
+        log_results(run, Qtable=Q)
+        assert (run.summary["q_table/rows"], run.summary["q_table/rows_shown"]) == (10_005, 10_000)
+    finally:
+        run.finish()
+    assert capsys.readouterr().err.strip() == (
+        "note: W&B keeps 10,000 rows of a table: the run shows the first 10,000 of the Q-table's 10,005 "
+        "states; the whole table is its artifact file q_table.npy")
+    staged = list((tmp_path / "wandb" / "data" / "artifacts" / "staging").iterdir())
+    assert any(np.array_equal(np.load(p), Q) for p in staged if p.read_bytes()[:6] == b"\x93NUMPY")

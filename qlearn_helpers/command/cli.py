@@ -9,8 +9,10 @@ Exit status:
   0    the run folder is complete. Ctrl-C (or SIGTERM, SIGHUP) during training only ends the
        training early; summary.json then says "interrupted": "training". A stdout or
        stderr that cannot be written (a closed pipe, a full disk) only loses the messages.
-  1    a file could not be written (disk full, say) after training: the message names it,
-       and summary.json (if it can still be written) says what was done.
+  1    something failed once training had started: the world raised (the finished episodes are
+       kept: q_table.npy, the plots, summary.json naming the error and its episode), or a file
+       could not be written (disk full, say; the message names it). summary.json (if it can
+       still be written) says what was done.
   2    a bad value, refused before training: nothing is written.
   130  Ctrl-C after training (143 for SIGTERM, 129 for SIGHUP): the folder keeps everything
        finished until then; summary.json names the step interrupted and lists the steps not done.
@@ -22,14 +24,14 @@ import argparse
 import atexit
 import dataclasses
 import os
+import shlex
 import shutil
 import signal
 import sys
 import tempfile
 import time
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -39,13 +41,13 @@ from ..errors import QLearnError, check_range
 from ..evaluation import evaluate_agent
 from ..recording import greedy_frames, save_gif
 from ..training import TrainingResult, train
-from ..worlds import make_env
+from ..worlds import seeded_options
 from . import sweeps, tracking
 from .run_folder import STEPS, RunFolder
 from .signals import Signals, UnfailingStream
+from .world import GuardedWorld, env_options, one_line, open_env, option_value, seeded_map_note
 
-if TYPE_CHECKING:
-    import gymnasium as gym
+__all__ = ["build_parser", "config_from_args", "env_options", "main", "open_env", "option_value"]
 
 FLAG_NAMES = {
     "env_id": ("--env", "--env-id"),
@@ -62,21 +64,6 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message):
         """One line on stderr and exit status 2: no usage dump, no traceback."""
         self.exit(2, f"{self.prog}: error: {message}\n")
-
-
-def option_value(text: str) -> bool | int | float | str | None:
-    """A typed value from the command line: true/false, none, an integer, a number, else the text."""
-    word = text.strip().lower()
-    if word in ("true", "false"):
-        return word == "true"
-    if word == "none":
-        return None
-    for kind in (int, float):
-        try:
-            return kind(text)
-        except ValueError:
-            pass
-    return text
 
 
 def _flag_bool(text):
@@ -128,9 +115,10 @@ def build_parser() -> argparse.ArgumentParser:
             f"article's hyperparameters with {quick.n_training_episodes:,} episodes instead of "
             f"{article.n_training_episodes:,}: with its other values the greedy policy reaches "
             f"the best mean reward, -13, after a few hundred. --preset article runs all of them. "
-            f"Exit status: 0 done (Ctrl-C during training only ends it early), 2 a bad value "
-            f"(nothing written), 130/143 Ctrl-C/SIGTERM after training (the folder keeps what "
-            f"was finished)."))
+            f"Exit status: 0 done (Ctrl-C during training only ends it early), 1 a failure once "
+            f"training started (the world raised, a disk filled; the folder keeps what was "
+            f"finished), 2 a bad value (nothing written), 130/143 Ctrl-C/SIGTERM after training "
+            f"(the folder keeps what was finished)."))
     cmd.add_argument("--preset", choices=PRESETS, default="quick",
                      help="starting values; the flags below override them (default: quick)")
     for field in dataclasses.fields(Config):
@@ -146,8 +134,9 @@ def build_parser() -> argparse.ArgumentParser:
                          nargs="+" if isinstance(default, tuple) else None,
                          help=f"{doc} (default: {_shown(default)}{also})".replace("%", "%%"))
     cmd.add_argument("--env-option", action="append", default=[], metavar="KEY=VALUE",
-                     help="an option of the environment, e.g. is_slippery=true (true/false, "
-                          "numbers and text are understood; repeat for more)")
+                     help="an option of the environment, e.g. is_slippery=true (true/false, none, "
+                          "numbers, text, and tuples such as reward_schedule=1,0,0 or bins=6,6,8,8 "
+                          "are understood; repeat for more, each key once)")
     cmd.add_argument("--algorithm", choices=list(ALGORITHMS), default="q_learning",
                      help="the update rule (default: q_learning)")
     cmd.add_argument("--out", type=Path, default=Path("runs"),
@@ -158,12 +147,15 @@ def build_parser() -> argparse.ArgumentParser:
     cmd.add_argument("--window", type=int, default=500,
                      help="moving-average window of the plots, shortened for short runs (default: 500)")
     cmd.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    cmd.add_argument("--publish", action="store_true",
+                     help="also log the trained agent as a W&B artifact with a model card (agent/ in the "
+                          "run folder; load it back with qlearn_helpers.command.publish.load_agent)")
     sweep = commands.add_parser(
         "sweep", allow_abbrev=False, help="write a W&B Sweep configuration",
         description="Write a W&B Sweep configuration shipped with the course, and say how to start it. "
                     "An existing file is kept unless --force.")
-    sweep.add_argument("path", nargs="?", default=".", type=Path,
-                       help="a folder or a .yaml file (default: here)")
+    sweep.add_argument("path", nargs="?", default=".",
+                       help="a folder (ending in / if it is to be one) or a .yaml file (default: here)")
     sweep.add_argument("--name", default=sweeps.DEFAULT, choices=sweeps.sweep_names())
     sweep.add_argument("--force", action="store_true", help="overwrite an existing file")
     return parser
@@ -181,30 +173,6 @@ def config_from_args(args: argparse.Namespace) -> Config:
         overrides["eval_seed"] = [seed for seeds in overrides["eval_seed"] for seed in seeds]
     return PRESETS[args.preset](**overrides)
 
-
-def env_options(items: Iterable[str]) -> dict[str, bool | int | float | str | None]:
-    """--env-option KEY=VALUE items as a dict of typed values, e.g. {'is_slippery': False}."""
-    options = {}
-    for item in items:
-        key, equals, text = item.partition("=")
-        key = key.strip()
-        if not equals or not key.isidentifier():
-            raise QLearnError(f"env option must look like KEY=VALUE, e.g. is_slippery=false; got {item!r}")
-        if key == "render_mode":
-            raise QLearnError("env option render_mode is chosen by the command itself")
-        options[key] = option_value(text)
-    return options
-
-
-def open_env(env_id: str, options: Mapping[str, object], render_mode: str | None = None) -> gym.Env:
-    """make_env with the environment's options; an option its constructor refuses is a QLearnError."""
-    try:
-        return make_env(env_id, render_mode=render_mode, **options)
-    except QLearnError:
-        raise
-    except (TypeError, ValueError, KeyError) as err:
-        raise QLearnError(
-            f"env option refused by {env_id} ({options}): {type(err).__name__}: {err}") from None
 
 def write_plots(run: RunFolder, result: TrainingResult, window: int) -> dict[str, Path]:
     """The three moving-average plots as PNGs; returns {stem: path}."""
@@ -234,8 +202,12 @@ def write_gif(run: RunFolder, config: Config, options: Mapping[str, object],
 
 def log_to_wandb(run: RunFolder, mode: str, config: Config, options: Mapping[str, object], algorithm: str,
                  result: TrainingResult, pngs: Mapping[str, Path], gif: Path | None,
-                 evaluation: tuple[float, float]) -> tuple[str, str | None]:
-    """Log the run to W&B (an online failure falls back to offline); returns (mode, sync command or None)."""
+                 evaluation: tuple[float, float], agent: tuple[Path, dict] | None = None
+                 ) -> tuple[str, str | None, str | None]:
+    """Log the run to W&B (an online failure falls back to offline), and the agent if one is given.
+
+    Returns (mode, the sync command or None, the agent's artifact name or None).
+    """
     start = dict(directory=str(run.path), name=run.path.name, algorithm=algorithm, env_options=options)
     try:
         wb = tracking.start_run(config, mode, **start)
@@ -247,11 +219,17 @@ def log_to_wandb(run: RunFolder, mode: str, config: Config, options: Mapping[str
         mode, wb = "offline", tracking.start_run(config, "offline", **start)
     try:
         tracking.log_training(wb, result)
-        tracking.log_results(wb, figures=pngs, gif_path=gif, Qtable=result.Qtable, evaluation=evaluation)
+        tracking.log_results(wb, figures=pngs, gif_path=gif, Qtable=result.Qtable, evaluation=evaluation,
+                             q_table_path=run.path / "q_table.npy")
+        name = None
+        if agent is not None:
+            from .publish import log_agent
+
+            name = log_agent(wb, *agent)
         sync = tracking.sync_command(wb)
     finally:
         wb.finish()
-    return mode, sync
+    return mode, sync, name
 
 
 def _matplotlib_home():
@@ -273,10 +251,14 @@ def _matplotlib_home():
 def run_train(args: argparse.Namespace, signals: Signals) -> int:
     """Everything `train` does, in order; returns the exit status."""
     config = config_from_args(args)
-    options = env_options(args.env_option)
+    given = env_options(args.env_option)
+    options = seeded_options(config.env_id, given, config.seed)  # a random map comes from --seed
     window = check_range("window", args.window, 1, MAX_EPISODES, integer=True)
     check_eval_budget(config.n_eval_episodes, config.max_steps)
     env = open_env(config.env_id, options)
+    note = seeded_map_note(config, given, options)
+    if note:
+        print(note, file=sys.stderr)
     try:
         return _train_and_keep(args, signals, config, options, window, env)
     finally:
@@ -285,35 +267,45 @@ def run_train(args: argparse.Namespace, signals: Signals) -> int:
 
 def _train_and_keep(args, signals, config, options, window, env):
     plan = tracking.plan(args.wandb)
+    if args.publish and plan.mode == "disabled":
+        raise QLearnError("--publish logs the agent to W&B, which is disabled here: use --wandb auto, "
+                          "offline or online (and no WANDB_MODE=disabled)")
     if plan.note:
         print(plan.note, file=sys.stderr)
+    steps = [*STEPS[:-1], "agent", STEPS[-1]] if args.publish else list(STEPS)
     summary = {
         "mean_reward": None, "std_reward": None, "n_eval_episodes": config.n_eval_episodes,
-        "episodes_trained": 0, "interrupted": False, "not_done": list(STEPS), "env_steps": 0,
+        "episodes_trained": 0, "interrupted": False, "not_done": steps, "env_steps": 0,
         "train_seconds": None, "algorithm": args.algorithm, "env_id": config.env_id,
         "env_options": options, "wandb_mode": plan.mode,
     }
     run = RunFolder.create(args.out, config, args.algorithm, signals, summary)  # the last check
+    world = GuardedWorld(env)  # the world's own error stops training early instead of losing it
     try:
         run.write_json("config.json", {**config.to_dict(), "algorithm": args.algorithm,
                                        "env_options": options})
         started = time.perf_counter()
-        result = train(env, config, progress=not args.no_progress, algorithm=args.algorithm)
+        result = train(world, config, progress=not args.no_progress, algorithm=args.algorithm)
     except BaseException:  # stopped before train() could return anything: nothing to keep
         shutil.rmtree(run.path, ignore_errors=True)
         raise
-    step, sync = "training", None
+    step, sync, agent_name = "training", None, None
     try:  # from here on, a stop keeps the folder and says in summary.json where it came
         episodes = int(len(result.episode_returns))
         summary.update(episodes_trained=episodes, env_steps=int(len(result.training_error)),
                        train_seconds=round(time.perf_counter() - started, 3))
-        if result.interrupted:
+        failure = world.failure()
+        if failure:
+            summary["failed"] = failure
+        elif result.interrupted:
             summary["interrupted"] = "training"
             print(f"interrupted: keeping the {episodes} finished episodes", file=sys.stderr)
         else:
             summary["not_done"].remove("training")
         run.write("q_table.npy", lambda f: np.save(f, result.Qtable))
         run.save_summary()
+        if failure:
+            return _keep_what_the_world_left(run, result, window, failure)
         step = "evaluation"
         mean, std = evaluate_agent(env, config.max_steps, config.n_eval_episodes, result.Qtable,
                                    config.eval_seed)
@@ -327,12 +319,17 @@ def _train_and_keep(args, signals, config, options, window, env):
         if note:
             print(note, file=sys.stderr)
         run.done(step, gif_frames=frames, gif_note=note)
+        agent = None
+        if args.publish:
+            step = "agent"
+            agent = _write_agent(run, config, options, args.algorithm, result, gif)
+            run.done(step)
         step = "wandb"
         if plan.mode != "disabled":
             try:
-                mode, sync = log_to_wandb(run, plan.mode, config, options, args.algorithm, result,
-                                          pngs, gif, (mean, std))
-                run.done(step, wandb_mode=mode)
+                mode, sync, agent_name = log_to_wandb(run, plan.mode, config, options, args.algorithm,
+                                                      result, pngs, gif, (mean, std), agent)
+                run.done(step, wandb_mode=mode, agent_artifact=agent_name)
             except Exception as err:  # W&B never costs the run: the folder is complete already
                 print(f"note: no W&B run written ({type(err).__name__}: {err})", file=sys.stderr)
                 summary["wandb_mode"] = "failed"
@@ -354,6 +351,13 @@ def _train_and_keep(args, signals, config, options, window, env):
         print(f"qlearn train: error during {step}: {err.strerror or err}; summary.json says what "
               "was done", file=sys.stderr)
         return 1
+    except Exception as err:  # the world raised while it was evaluated or drawn, say: keep the rest
+        signals.settle()
+        summary["failed"] = {"step": step, "error": f"{type(err).__name__}: {one_line(err)}"}
+        _save_if_possible(run)
+        print(f"qlearn train: error during {step}: {type(err).__name__}: {one_line(err)}; {run.path} "
+              "keeps what was finished, and summary.json says what", file=sys.stderr)
+        return 1
 
     signals.settle()  # everything is done: a signal now must not turn it into a failure
     print(f"run folder: {run.path}")
@@ -362,7 +366,36 @@ def _train_and_keep(args, signals, config, options, window, env):
             print(f"  {path.name}")
     if sync:
         print(f"W&B run saved offline; upload it with: {sync}")
+    if agent_name:
+        where = "saved offline (the wandb sync above uploads it)" if sync else "published"
+        print(f"agent {where} as the W&B artifact {agent_name}, and kept in agent/ of the run folder; load "
+              f"it in Python with qlearn_helpers.command.publish.load_agent({str(run.path)!r})")
     return 0
+
+
+def _keep_what_the_world_left(run, result, window, failure):
+    """After the world raised in training: the plots of the finished episodes; one line; status 1."""
+    episodes = len(result.episode_returns)
+    if episodes:
+        write_plots(run, result, window)
+        run.done("plots")
+    kept = "q_table.npy, the plots and summary.json" if episodes else "q_table.npy and summary.json"
+    print(f"qlearn train: error: the world raised in episode {failure['episode']} of training "
+          f"({failure['error']}); {run.path} keeps the {episodes} finished episodes: {kept}",
+          file=sys.stderr)
+    return 1
+
+
+def _write_agent(run, config, options, algorithm, result, gif):
+    """The agent folder of --publish (agent/ in the run folder): (its path, its card)."""
+    from .publish import agent_card, write_agent
+
+    card = agent_card(result.Qtable, config, algorithm=algorithm, env_options=options,
+                      episodes_trained=len(result.episode_returns),
+                      replay="greedy_path.gif" if gif else None)
+    folder = write_agent(run.path / "agent", result.Qtable, card, gif,
+                         write=lambda name, fill: run.write(f"agent/{name}", fill))
+    return folder, card
 
 
 def _save_if_possible(run):
@@ -385,7 +418,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         except QLearnError as err:
             print(f"qlearn sweep: error: {err}", file=sys.stderr)
             return 2
-        print(f"wrote {written}; start the sweep with: wandb sweep {written}")
+        print(f"wrote {written}; start the sweep with: wandb sweep {shlex.quote(str(written))}")
         return 0
     _matplotlib_home()
     streams = sys.stdout, sys.stderr
@@ -403,6 +436,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                 return 128 + getattr(stop, "signum", signal.SIGINT)
             except OSError as err:
                 print(f"qlearn train: error: {err}", file=sys.stderr)
+                return 1
+            except Exception as err:  # nothing the command does may end in a traceback
+                print(f"qlearn train: error: {type(err).__name__}: {one_line(err)}", file=sys.stderr)
                 return 1
     finally:
         sys.stdout.flush()

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+import errno
 import json
 import os
 import shutil
@@ -17,6 +19,10 @@ from .signals import Signals
 
 STEPS = ("training", "evaluation", "plots", "gif", "wandb")
 """What a run does, in order; summary.json lists those not done."""
+ROOM = 250
+"""Characters the run's deepest file needs below its folder: W&B's media files reach about 115."""
+LONGEST_NAME = ".training_error.png.partial"
+"""The longest name the run itself writes in its folder (a plot, under its temporary name)."""
 
 
 class RunFolder:
@@ -41,13 +47,15 @@ class RunFolder:
                     continue
                 run = cls(folder, signals, summary)
                 try:
+                    _check_room(folder)
                     run.save_summary()
-                except OSError:
+                except (OSError, QLearnError):
                     shutil.rmtree(folder, ignore_errors=True)
                     raise
                 return run
         except OSError as err:
-            raise QLearnError(f"out: cannot write a run folder in {parent}: {err.strerror or err}") from None
+            why = _link_problem(parent) or err.strerror or str(err)
+            raise QLearnError(f"out: cannot write a run folder in {parent}: {why}") from None
         raise QLearnError(f"out: could not create a new run folder in {parent}")
 
     def write(self, name: str, write: Callable[[BinaryIO], object]) -> Path:
@@ -56,14 +64,16 @@ class RunFolder:
         An OSError names the file: "cannot write .../q_table.npy: No space left on device".
         """
         path = self.path / name
-        partial = self.path / f".{name}.partial"
+        partial = path.with_name(f".{path.name}.partial")
         with self.signals.held():
             try:
+                path.parent.mkdir(exist_ok=True)  # a name such as agent/q_table.npy
                 with open(partial, "wb") as file:
                     write(file)
                 os.replace(partial, path)
             except BaseException as err:
-                partial.unlink(missing_ok=True)
+                with contextlib.suppress(OSError):  # a failed cleanup must not hide what failed
+                    partial.unlink(missing_ok=True)
                 if isinstance(err, OSError):
                     raise OSError(err.errno, f"cannot write {path}: {err.strerror or err}") from err
                 raise
@@ -90,6 +100,37 @@ class RunFolder:
         self.summary["not_done"].remove(step)
         self.summary.update(fields)
         self.save_summary()
+
+
+def _check_room(folder: Path) -> None:
+    """Refuse a folder so deep that the run's files would not fit under the system's path limit."""
+    try:
+        limit = os.pathconf(folder, "PC_PATH_MAX")
+    except (OSError, ValueError, AttributeError):  # no pathconf (Windows): its usual limit
+        limit = 4096
+    length = len(os.fsencode(folder.resolve()))
+    if length + ROOM > limit:
+        raise QLearnError(f"out: the run folder's path has {length:,} characters, and its files need "
+                          f"{ROOM} more; this system allows {limit:,}: choose a shorter --out")
+    probe = folder / LONGEST_NAME
+    probe.touch()  # an OSError (a name too long for this file system, say) says why
+    probe.unlink()
+
+
+def _link_problem(path: Path) -> str | None:
+    """What is wrong with the first symbolic link on path that leads nowhere, or None."""
+    for part in [path, *path.parents]:
+        if not part.is_symlink():
+            continue
+        try:
+            part.resolve(strict=True)
+        except RuntimeError:  # Python before 3.13 reports a loop so
+            return f"{part} is a symbolic link that loops back on itself"
+        except OSError as err:
+            if err.errno == errno.ELOOP:
+                return f"{part} is a symbolic link that loops back on itself"
+            return f"{part} is a symbolic link to {os.readlink(part)}, which does not exist"
+    return None
 
 
 def _json(data):

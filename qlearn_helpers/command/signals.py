@@ -110,15 +110,24 @@ def quiet_interrupts() -> None:
     """Make an uncaught Ctrl-C print one line instead of a traceback (for the commands' start-up).
 
     A Ctrl-C inside some imports comes out as another error caused by it (numpy turns it
-    into an ImportError): that too is one line, and exit status 130.
+    into an ImportError), or one that does not even keep it as its cause (an extension
+    module that cannot import datetime): once a SIGINT has come, that too is one line,
+    and exit status 130.
     """
-    previous = sys.excepthook
+    previous, received = sys.excepthook, []
+
+    def interrupt(signum, frame):
+        received.append(signum)
+        raise KeyboardInterrupt
+
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, interrupt)
 
     def hook(kind, value, traceback):
         error = value
         while error is not None and not isinstance(error, KeyboardInterrupt):
             error = error.__cause__ or error.__context__
-        if error is None:
+        if error is None and not received:
             previous(kind, value, traceback)
             return
         try:

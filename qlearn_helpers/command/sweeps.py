@@ -12,6 +12,8 @@ keeps the same text in ``sweeps/`` (written by this module; a test keeps them eq
 
 from __future__ import annotations
 
+import contextlib
+import os
 from importlib import resources
 from pathlib import Path
 
@@ -39,16 +41,27 @@ def sweep_config(name: str = DEFAULT) -> str:
 def write_sweep_config(path: str | Path = ".", name: str = DEFAULT, *, force: bool = False) -> Path:
     """Write a shipped sweep to path (a file, or a folder that gets `<name>.yaml`); return the file.
 
-    An existing file is kept (QLearnError) unless force; so is a path that cannot be written.
+    A path ending in "/" names a folder, which must exist. An existing file is kept
+    (QLearnError) unless force; so is a path that cannot be written. The file is written
+    under a temporary name and then renamed, so a full disk never leaves an empty one.
     """
     text = sweep_config(name)
+    as_folder = isinstance(path, str) and path.endswith(("/", os.sep))
     path = Path(path)
-    if path.is_dir():
-        path = path / f"{name}.yaml"
-    if path.exists() and not force:
-        raise QLearnError(f"{path} exists already; pass --force (force=True) to overwrite it")
     try:
-        path.write_text(text, encoding="utf-8")
-    except OSError as err:
+        if path.is_dir():
+            path = path / f"{name}.yaml"
+        elif as_folder:
+            raise QLearnError(f"{path} is not a folder: create it first, or name a .yaml file")
+        if path.exists() and not force:
+            raise QLearnError(f"{path} exists already; pass --force (force=True) to overwrite it")
+        partial = path.with_name(f".{path.name}.partial")
+        try:
+            partial.write_text(text, encoding="utf-8")
+            os.replace(partial, path)
+        finally:
+            with contextlib.suppress(OSError):
+                partial.unlink(missing_ok=True)
+    except OSError as err:  # a name too long, a missing folder, a full disk, ...
         raise QLearnError(f"cannot write {path}: {err.strerror or err}") from None
     return path

@@ -17,7 +17,10 @@ import math
 import netrc
 import os
 import re
+import shlex
+import stat
 import sys
+import tempfile
 import urllib.error
 import urllib.request
 from collections.abc import Mapping
@@ -49,6 +52,12 @@ COLAB_SECONDS = 20.0
 """Longest wait for Colab's Secrets panel (the learner may have to grant access first)."""
 MAX_LOGGED_POINTS = 5_000
 """Most scalar points logged per metric; longer runs log means over blocks of episodes."""
+MAX_TABLE_ROWS = 10_000
+"""Most rows of a W&B table (W&B keeps no more); the whole Q-table goes in an artifact file."""
+MAX_KEY_LENGTH = 4_096
+"""Longest API key accepted (W&B's keys have 40 to about 90 characters, its tokens a few hundred)."""
+MAX_SETTINGS_BYTES = 1_000_000
+"""Largest ~/.netrc or W&B settings file read: a real one has a few lines."""
 
 
 @dataclass(frozen=True)
@@ -59,6 +68,32 @@ class Plan:
     note: str | None = None
 
 
+def read_settings_file(path: str | os.PathLike[str], seconds: float | None = None) -> str | None:
+    """The text of a small settings file, read within seconds (default PROBE_SECONDS); None if there is none.
+
+    OSError when it cannot be read: not a regular file (NETRC=/dev/zero would be read for
+    ever), larger than MAX_SETTINGS_BYTES, or no answer within seconds (a FIFO, a hung disk).
+    """
+    def read():
+        try:
+            file = open(path, "rb")  # opening a FIFO waits for a writer: inside the time bound
+        except FileNotFoundError:
+            return None
+        with file:
+            mode, size = os.fstat(file.fileno())[stat.ST_MODE], os.fstat(file.fileno()).st_size
+            if not stat.S_ISREG(mode):
+                raise OSError(f"{path} is not a regular file")
+            if size > MAX_SETTINGS_BYTES:
+                raise OSError(f"{path} has {size:,} bytes, more than a settings file holds")
+            return file.read(MAX_SETTINGS_BYTES).decode("utf-8", errors="replace")
+
+    seconds = PROBE_SECONDS if seconds is None else seconds
+    try:
+        return within(seconds, read)
+    except TimeoutError:
+        raise OSError(f"{path} could not be read within {seconds:g} s") from None
+
+
 def base_url() -> str:
     """The W&B server address: WANDB_BASE_URL, else the one `wandb login --host` saved, else W&B's cloud."""
     if os.environ.get("WANDB_BASE_URL"):
@@ -66,7 +101,7 @@ def base_url() -> str:
     settings = configparser.ConfigParser()
     config_dir = os.environ.get("WANDB_CONFIG_DIR") or Path.home() / ".config" / "wandb"
     try:
-        settings.read(Path(config_dir) / "settings")
+        settings.read_string(read_settings_file(Path(config_dir) / "settings") or "")
         return settings.get("default", "base_url", fallback=DEFAULT_BASE_URL).rstrip("/")
     except (OSError, configparser.Error):
         return DEFAULT_BASE_URL
@@ -92,27 +127,38 @@ def configured_key() -> tuple[str | None, str | None, str | None]:
     """(key, where it came from, problem): WANDB_API_KEY, ~/.netrc, or Colab's Secrets."""
     if os.environ.get("WANDB_API_KEY"):
         return os.environ["WANDB_API_KEY"], "WANDB_API_KEY", None
-    host = urlparse(base_url()).hostname
-    try:
-        entry = netrc.netrc(os.environ.get("NETRC")).authenticators(host)
-    except (OSError, netrc.NetrcParseError):
-        entry = None
-    if entry and entry[2]:
-        return entry[2], "~/.netrc", None
+    key, netrc_problem = netrc_key(urlparse(base_url()).hostname)
+    if key:
+        return key, "~/.netrc", None
     key, problem = colab_secret()
     if key:
         os.environ["WANDB_API_KEY"] = key  # so that wandb finds it too, instead of prompting
         return key, "the Colab secret WANDB_API_KEY", None
-    return None, None, problem
+    return None, None, problem or netrc_problem
+
+
+def netrc_key(host: str | None) -> tuple[str | None, str | None]:
+    """(key, problem): the password ~/.netrc (or $NETRC) holds for host, read within PROBE_SECONDS."""
+    path = os.environ.get("NETRC") or os.path.join(os.path.expanduser("~"), ".netrc")
+    try:
+        if read_settings_file(path) is None:
+            return None, None
+        # The file is small and regular: netrc reads it again itself, still within the bound.
+        entry = within(PROBE_SECONDS, lambda: netrc.netrc(path).authenticators(host))
+    except (OSError, TimeoutError, netrc.NetrcParseError) as err:
+        return None, f"the netrc file cannot be used ({err})"
+    return (entry[2], None) if entry and entry[2] else (None, None)
 
 
 def key_problem(key: str) -> str | None:
-    """Why key cannot be a W&B API key, or None: 40+ letters, digits or _ (a self-hosted prefix- allowed)."""
-    if re.fullmatch(r"[\w-]+\.[\w-]+\.[\w-]+", key):  # a JSON web token, which W&B also accepts
+    """Why key cannot be a W&B API key, or None: 40+ ASCII letters, digits or _ (a prefix- allowed)."""
+    if len(key) > MAX_KEY_LENGTH:
+        return f"it has {len(key):,} characters, W&B keys have at most {MAX_KEY_LENGTH:,}"
+    if re.fullmatch(r"[\w-]+\.[\w-]+\.[\w-]+", key, flags=re.ASCII):  # a JSON web token: W&B takes those too
         return None
     secret = key.split("-", 1)[-1]
-    if not re.fullmatch(r"[\w-]+", secret):
-        return "it may only hold letters, digits, '_' and '-'"
+    if not re.fullmatch(r"[\w-]+", secret, flags=re.ASCII):
+        return "it may only hold ASCII letters, digits, '_' and '-'"
     if len(secret) < 40:
         return f"it has {len(secret)} characters, W&B keys have 40 or more"
     return None
@@ -279,26 +325,54 @@ def log_training(run: Run, result: TrainingResult, max_points: int = MAX_LOGGED_
 
 def log_results(run: Run, *, figures: Mapping[str, Figure | str | os.PathLike[str]] | None = None,
                 gif_path: str | os.PathLike[str] | None = None, Qtable: np.ndarray | None = None,
-                evaluation: tuple[float, float] | None = None) -> None:
-    """Log figures (pyplot figures or image paths), the GIF, the Q-table and the evaluation."""
+                evaluation: tuple[float, float] | None = None,
+                q_table_path: str | os.PathLike[str] | None = None) -> None:
+    """Log figures (pyplot figures or image paths), the GIF, the Q-table and the evaluation.
+
+    The Q-table goes to W&B whole as an artifact file, q_table.npy (q_table_path, if it is
+    saved already), and is shown as a table of at most MAX_TABLE_ROWS rows: a note on
+    stderr and the run's summary say when it shows only the first rows.
+    """
     import wandb
 
-    payload = {f"plots/{stem}": wandb.Image(str(fig) if isinstance(fig, os.PathLike) else fig)
+    payload = {f"plots/{stem}": wandb.Image(str(fig) if isinstance(fig, (str, os.PathLike)) else fig)
                for stem, fig in (figures or {}).items()}
     if gif_path is not None:
         payload["greedy_path"] = wandb.Video(str(gif_path), format="gif")
     if Qtable is not None:
+        log_q_table_file(run, Qtable, q_table_path)
+        shown = Qtable[:MAX_TABLE_ROWS]
         columns = ["state"] + [f"action_{a}" for a in range(Qtable.shape[1])]
-        rows = [[s, *map(float, row)] for s, row in enumerate(Qtable)]
+        rows = [[s, *row] for s, row in enumerate(shown.tolist())]
         payload["q_table"] = wandb.Table(columns=columns, data=rows)
+        run.summary["q_table/rows"], run.summary["q_table/rows_shown"] = len(Qtable), len(shown)
+        if len(shown) < len(Qtable):
+            print(f"note: W&B keeps {MAX_TABLE_ROWS:,} rows of a table: the run shows the first "
+                  f"{len(shown):,} of the Q-table's {len(Qtable):,} states; the whole table is its "
+                  "artifact file q_table.npy", file=sys.stderr)
     if payload:
         run.log(payload)
     if evaluation is not None:
         run.summary["eval/mean_reward"], run.summary["eval/std_reward"] = evaluation
 
 
+def log_q_table_file(run: Run, Qtable: np.ndarray, path: str | os.PathLike[str] | None = None) -> None:
+    """Log Qtable as the artifact `q_table-<run id>` (type q-table) holding q_table.npy."""
+    import wandb
+
+    artifact = wandb.Artifact(f"q_table-{run.id}", type="q-table",
+                              metadata={"shape": list(Qtable.shape), "dtype": str(Qtable.dtype)})
+    if path is not None:
+        artifact.add_file(str(path), name="q_table.npy")
+    else:
+        with tempfile.TemporaryDirectory() as folder:  # add_file copies it to W&B's staging area
+            np.save(Path(folder, "q_table.npy"), Qtable)
+            artifact.add_file(str(Path(folder, "q_table.npy")), name="q_table.npy")
+    run.log_artifact(artifact)
+
+
 def sync_command(run: Run | None) -> str | None:
-    """The `wandb sync ...` command that uploads an offline run, or None for other modes."""
+    """The `wandb sync ...` command that uploads an offline run, quoted for a shell; None for other modes."""
     if run is None or not run.settings.mode.startswith("offline"):
         return None
-    return f"wandb sync {run.settings.sync_dir}"
+    return f"wandb sync {shlex.quote(str(run.settings.sync_dir))}"

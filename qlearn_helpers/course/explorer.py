@@ -8,6 +8,7 @@ without widgets by benchmarks/explorer.py.
 
 from __future__ import annotations
 
+import html
 import io
 import time
 from dataclasses import dataclass
@@ -34,9 +35,12 @@ if TYPE_CHECKING:  # imported only where a notebook needs them
     import ipywidgets
 
 MAX_SLIDER_EPISODES = 5_000
-"""Top of the episode slider: every world's tuned count fits, and a change takes seconds at most."""
+"""Top of the episode slider: every world's tuned count fits."""
 MAX_RUNS = 20
 """Top of the runs slider."""
+TRAINING_SECONDS = 1.0
+"""The training budget of one change: beyond it the runs stop early, all after the same episode, and
+the status line says how many episodes fitted (20 runs x 5,000 random-walk episodes would take minutes)."""
 
 
 @dataclass(frozen=True)
@@ -66,11 +70,15 @@ class Settings:
                               f"got {self.config.env_id!r}")
 
 
-def retrain(settings: Settings) -> tuple[ManyResult, dict]:
-    """Train settings.runs runs and evaluate each greedily: (ManyResult, evaluate_runs summary)."""
+def retrain(settings: Settings, seconds: float | None = None) -> tuple[ManyResult, dict]:
+    """Train settings.runs runs and evaluate each greedily: (ManyResult, evaluate_runs summary).
+
+    seconds: a time budget for the training (train_many's); the result then holds only the
+    episodes that fitted, the same number for every run. Default None: every episode.
+    """
     world, config = WORLDS[settings.world], settings.config
     result = train_many(world.env_id, config, settings.runs, algorithm=settings.algorithm,
-                        **world.env_kwargs)
+                        seconds=seconds, **world.env_kwargs)
     summary = evaluate_runs(world.env_id, result.Qtables, config.n_eval_episodes, config.max_steps,
                             seed=config.seed + 1, **world.env_kwargs)
     return result, summary
@@ -231,7 +239,9 @@ class Explorer:
 
     Explorer(world, algorithm, runs, **changes) starts from the world's tuned Config with
     `changes` (Config fields) applied; a value outside its control's range is refused.
-    Choosing another world loads that world's tuned Config.
+    Choosing another world loads that world's tuned Config. Each change trains for at most
+    about TRAINING_SECONDS; a value a control cannot take (a NaN set from code, say) is refused
+    on the status line once, and the controls go back to the last settings that trained.
     """
 
     def __init__(self, world: str = "CliffWalking", algorithm: str = "q_learning", runs: int = 5,
@@ -274,6 +284,7 @@ class Explorer:
         self.status = w.HTML()
         self.pictures: dict[str, Picture] = {}
         self.base = s.config  # where the fields without a control come from
+        self.current = s  # the last settings that trained: a refused value goes back to them
         self.holding = True
         self.show_config(s.config)
         for name, control in self.controls.items():
@@ -292,6 +303,8 @@ class Explorer:
 
     def world_changed(self, change: dict) -> None:
         """A new world starts from its own tuned Config: set every control, then retrain once."""
+        if self.holding:  # restore() sets the world back: nothing to load
+            return
         self.holding = True
         try:
             self.base = Settings(change["new"]).config
@@ -315,22 +328,44 @@ class Explorer:
         """Retrain with the current settings and show the new picture and evaluation."""
         if self.holding:
             return
-        settings = self.settings()
+        try:
+            settings = self.settings()
+        except QLearnError as err:  # refused once; the controls go back, so the next change works
+            self.restore(self.current)
+            self.status.value = (f"<b>refused</b>: {html.escape(str(err))} — the controls are back at "
+                                 "the last settings that trained")
+            return
         started = time.perf_counter()
-        result, summary = retrain(settings)
+        result, summary = retrain(settings, seconds=TRAINING_SECONDS)
         trained = time.perf_counter()
+        self.current = settings
         if settings.world not in self.pictures:
             self.pictures[settings.world] = Picture(settings.world)
         png = self.pictures[settings.world].update(settings, result)
         drawn = time.perf_counter()
         low, high = summary["ci95"]
+        episodes, asked = result.episode_returns.shape[1], settings.config.n_training_episodes
+        budget = (f"retrained in {(trained - started) * 1000:.0f} ms (budget {TRAINING_SECONDS:g} s)"
+                  if episodes == asked else
+                  f"<b>trained {episodes:,} of {asked:,} episodes per run</b>: that is what fits the "
+                  f"{TRAINING_SECONDS:g} s budget of a change (fewer runs leave more episodes each)")
         # The line goes first, so that it is in place when the new picture arrives.
         self.status.value = (
             f"<b>greedy evaluation</b>: {summary['mean']:.3f} ± {summary['std']:.3f} per episode "
             f"({summary['runs']} runs × {summary['episodes_per_run']} episodes; 95% CI of the mean "
-            f"[{low:.3f}, {high:.3f}]) — retrained in {(trained - started) * 1000:.0f} ms, "
-            f"drawn in {(drawn - trained) * 1000:.0f} ms")
+            f"[{low:.3f}, {high:.3f}]) — {budget}, drawn in {(drawn - trained) * 1000:.0f} ms")
         self.picture.value = png
+
+    def restore(self, settings: Settings) -> None:
+        """Set every control to settings' values without retraining."""
+        self.holding = True
+        try:
+            self.controls["world"].value = settings.world
+            self.controls["algorithm"].value = settings.algorithm
+            self.controls["runs"].value = settings.runs
+            self.show_config(settings.config)
+        finally:
+            self.holding = False
 
     def snapshot(self) -> IPython.display.Image:
         """The current picture as a plain image, for outputs that must show without widgets."""

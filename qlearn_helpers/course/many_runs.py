@@ -15,6 +15,7 @@ Two ways to run them, with the same results for the same draws:
 from __future__ import annotations
 
 import bisect
+import time
 from dataclasses import dataclass
 
 import gymnasium as gym
@@ -105,8 +106,12 @@ def _flips(generator, block=4096):
         yield from (generator.random(block) < 0.5).tolist()
 
 
-def _train_one_by_one(transitions, config, n_runs, alg, rng, seed, ties, epsilons):
-    """train_many for a few runs: each run alone, as train() runs it, on plain-Python tables and model."""
+def _train_one_by_one(transitions, config, n_runs, alg, rng, seed, ties, epsilons, deadline=None):
+    """train_many for a few runs: each run alone, as train() runs it, on plain-Python tables and model.
+
+    Past deadline (a perf_counter time), the first run stops at the end of its episode, and the
+    others train as many episodes as it did.
+    """
     draws = _Draws(rng)
     next_state, reward, ends = (transitions.next_state.tolist(), transitions.reward.tolist(),
                                 transitions.terminated.tolist())
@@ -124,7 +129,7 @@ def _train_one_by_one(transitions, config, n_runs, alg, rng, seed, ties, epsilon
         policy = tables[0] if alg.n_tables == 1 else [[2 * v for v in row] for row in tables[0]]
         choose = _choose_from_lists(policy, transitions, draws, ties)
         coin = _flips(coin_generator(seed, run))
-        for episode, eps in enumerate(epsilons.tolist()):
+        for episode, eps in enumerate(epsilons.tolist()):  # epsilons is cut once the first run stops
             state = min(bisect.bisect_right(cum_start, draws.random()), last_state)
             action = choose(state, eps)
             total = 0.0
@@ -148,8 +153,11 @@ def _train_one_by_one(transitions, config, n_runs, alg, rng, seed, ties, epsilon
                     break
             returns[run, episode] = total
             lengths[run, episode] = step
+            if run == 0 and deadline is not None and time.perf_counter() > deadline:
+                epsilons = epsilons[:episode + 1]
+                break
         all_tables[:, run] = tables
-    return all_tables, returns, lengths
+    return all_tables, returns[:, :len(epsilons)], lengths[:, :len(epsilons)]
 
 
 class _LockstepCoins:
@@ -229,8 +237,12 @@ class _Lockstep:
         return self.mean_reward[out] + self.reward_std[out] * self.rng.standard_normal(len(out))
 
 
-def _train_in_lockstep(transitions, config, n_runs, alg, rng, seed, ties, epsilons):
-    """train_many for many runs: every table in one array, one numpy step per iteration for all runs."""
+def _train_in_lockstep(transitions, config, n_runs, alg, rng, seed, ties, epsilons, deadline=None):
+    """train_many for many runs: every table in one array, one numpy step per iteration for all runs.
+
+    Past deadline (a perf_counter time), every run stops once it has as many episodes as the
+    furthest run will have at the end of its episode.
+    """
     m = _Lockstep(transitions, rng, ties)
     n_states, n_actions, n_episodes = transitions.n_states, transitions.n_actions, config.n_training_episodes
     lr, gamma, size = config.learning_rate, config.discount_factor, n_runs * n_states
@@ -287,11 +299,16 @@ def _train_in_lockstep(transitions, config, n_runs, alg, rng, seed, ties, epsilo
         if alg.on_policy:
             action[ended] = m.actions(acting(offset[ended] + state[ended]),
                                       epsilons[np.minimum(episode[ended], n_episodes - 1)], state[ended])
-        if episode[ended].max() >= n_episodes:
+        cut = deadline is not None and n_episodes == len(epsilons) and time.perf_counter() > deadline
+        if cut:
+            # The furthest run ends the episode it is in; the others catch up with it, then stop.
+            n_episodes = min(int(episode.max()) + 1, n_episodes)
+        if cut or episode[ended].max() >= n_episodes:
             live = np.flatnonzero(episode < n_episodes)
             if not live.size:
                 break
-    return Q.reshape(alg.n_tables, n_runs, n_states, n_actions), returns, lengths
+    Q = Q.reshape(alg.n_tables, n_runs, n_states, n_actions)
+    return Q, returns[:, :n_episodes], lengths[:, :n_episodes]
 
 
 def _world(env_id, env_kwargs) -> tuple[gym.Env, Transitions]:
@@ -302,7 +319,8 @@ def _world(env_id, env_kwargs) -> tuple[gym.Env, Transitions]:
 
 
 def train_many(env_id: str, config: Config, n_runs: int, algorithm: str = "q_learning",
-               seed: int | None = None, *, ties: str = "lowest", **env_kwargs: object) -> ManyResult:
+               seed: int | None = None, *, ties: str = "lowest", seconds: float | None = None,
+               **env_kwargs: object) -> ManyResult:
     """Train n_runs independent agents with config, all at once, from the world's transition table.
 
     Args:
@@ -313,6 +331,10 @@ def train_many(env_id: str, config: Config, n_runs: int, algorithm: str = "q_lea
         seed: seeds all runs together (default config.seed); the same seed gives the same result.
         ties: how the greedy choice breaks ties: "lowest" action, as train() does, or "random"
             (Sutton & Barto's figures).
+        seconds: a time budget (the explorer's): once the runs' share of it has passed, training
+            stops at an episode's end, every run with the same number of episodes, and the result
+            holds only those (fewer columns than config.n_training_episodes). It is then exactly
+            what training that many episodes gives. Default None: every episode.
 
     Returns:
         A ManyResult, one row per run.
@@ -333,6 +355,8 @@ def train_many(env_id: str, config: Config, n_runs: int, algorithm: str = "q_lea
     if ties not in TIES:
         raise QLearnError(f"ties must be one of {', '.join(TIES)}; got {ties!r}")
     seed = config.seed if seed is None else check_range("seed", seed, 0, MAX_SEED, integer=True)
+    if seconds is not None:
+        seconds = check_range("seconds", seconds, 0, 10**6, low_open=True)
     _, transitions = _world(env_id, env_kwargs)
     cells = transitions.n_states * transitions.n_actions
     _check_memory("train_many", n_runs * (16 * config.n_training_episodes + 8 * cells * (alg.n_tables + 1)),
@@ -342,8 +366,12 @@ def train_many(env_id: str, config: Config, n_runs: int, algorithm: str = "q_lea
     rng = np.random.default_rng(seed)
     epsilons = config.min_epsilon + (config.max_epsilon - config.min_epsilon) * np.exp(
         -config.decay_rate * np.arange(config.n_training_episodes))
-    train_runs = _train_one_by_one if n_runs <= FEW_RUNS else _train_in_lockstep
-    tables, returns, lengths = train_runs(transitions, config, n_runs, alg, rng, seed, ties, epsilons)
+    one_by_one = n_runs <= FEW_RUNS
+    train_runs = _train_one_by_one if one_by_one else _train_in_lockstep
+    # One by one, the first run decides how many episodes all runs train: it gets its share of the time.
+    deadline = None if seconds is None else time.perf_counter() + seconds / (n_runs if one_by_one else 1)
+    tables, returns, lengths = train_runs(transitions, config, n_runs, alg, rng, seed, ties, epsilons,
+                                          deadline)
     return ManyResult(tables.mean(axis=0) if alg.n_tables > 1 else tables[0], returns, lengths,
                       algorithm, tables)
 

@@ -15,10 +15,11 @@ $(STAMP): requirements.txt requirements-dev.txt pyproject.toml
 run: $(STAMP)  ## train, evaluate, write plots/GIF/Q-table/JSON and an offline W&B run
 	$(PY) -m qlearn_helpers train $(ARGS)
 
-PYTEST := $(PY) -m pytest -n 2 --dist loadfile  # two workers; a file (a notebook) stays on one
+PYTEST := $(PY) -m pytest -n 2 --dist loadgroup  # two workers; a file (a notebook) stays on one (conftest.py)
 
 test: $(STAMP)  ## every test: unit, CLI faults, nbval, nbgrader, Binder, JupyterLab and the site in Chromium
 	$(PYTEST)
+	$(PY) tools/tested_with.py  # only once every test passed: the versions they ran with
 
 unit: $(STAMP)  ## the inner loop (under a minute): the package's unit tests, no notebooks, tools or browser
 	$(PY) -m pytest -n 2 tests -m "not browser and not slow and not notebooks"
@@ -47,7 +48,7 @@ screenshots: $(STAMP)  ## run the browser tests and keep their screenshots for t
 nbgrader: $(STAMP)  ## an nbgrader course directory from solutions/ (build/nbgrader; docs/instructors.md)
 	$(PY) tools/nbgrader_course.py --out $(or $(COURSE),build/nbgrader)
 
-site: $(STAMP)  ## the course as a static website from the committed outputs (build/site)
+site: $(STAMP)  ## the course as a static website from the committed outputs (build/site; replaced whole)
 	$(PY) tools/build_site.py --out build/site
 
 clean:

@@ -68,7 +68,7 @@ class BinObservation(gym.ObservationWrapper):
         low, high = np.array(self.ranges).T
         self._low, self._scale = low, np.array(self.bins) / (high - low)
         self._last = np.array(self.bins) - 1
-        self._strides = np.array([math.prod(self.bins[i + 1:]) for i in range(len(self.bins))])
+        self._strides = np.array([math.prod(self.bins[i + 1:]) for i in range(len(self.bins))], dtype=float)
         self.observation_space = spaces.Discrete(math.prod(self.bins))
         self.visits = np.zeros(math.prod(self.bins), dtype=np.int64)
 
@@ -77,15 +77,25 @@ class BinObservation(gym.ObservationWrapper):
 
         A NaN falls in no bin: it is refused (QLearnError) rather than turned into a wrong cell.
         """
-        index = np.floor((np.asarray(observation, dtype=float) - self._low) * self._scale)
+        index = self._clipped(observation)
         if np.isnan(index).any():
-            raise QLearnError(f"observation {brief(observation)} holds NaN, which falls in no bin: "
-                              "the world produced a value that is not a number")
-        return np.clip(index, 0, self._last).astype(np.int64)
+            self._refuse(observation)
+        return index.astype(np.int64)
 
     def cell(self, observation: np.ndarray) -> int:
-        """The cell number of one observation."""
-        return int(self.bin_indices(observation) @ self._strides)
+        """The cell number of one observation (QLearnError for a NaN, as bin_indices)."""
+        number = float(self._clipped(observation) @ self._strides)  # exact: cells < 2**53
+        if number != number:  # a NaN went through: one scalar test, at every step
+            self._refuse(observation)
+        return int(number)
+
+    def _clipped(self, observation):
+        index = np.floor((np.asarray(observation, dtype=float) - self._low) * self._scale)
+        return np.clip(index, 0, self._last)
+
+    def _refuse(self, observation):
+        raise QLearnError(f"observation {brief(observation)} holds NaN, which falls in no bin: "
+                          "the world produced a value that is not a number")
 
     def observation(self, observation: np.ndarray) -> int:
         cell = self.cell(observation)

@@ -12,6 +12,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -211,3 +212,15 @@ def test_the_evaluation_is_in_the_run_summary(offline_run):
     assert (logged["eval/mean_reward"], logged["eval/std_reward"]) == (written["mean_reward"],
                                                                        written["std_reward"]) == (-13, 0)
     assert logged["train/episodes"] == EPISODES and logged["train/interrupted"] is False
+
+
+def test_load_agent_refuses_what_is_not_an_agent_in_one_error(tmp_path):
+    with pytest.raises(QLearnError, match="source must be an agent folder"):
+        load_agent(tmp_path)
+    with pytest.raises(QLearnError, match="source must be an agent folder"):
+        load_agent("not an artifact name")
+    # An artifact name while W&B's server is a closed local port: one error, quickly.
+    started = time.perf_counter()
+    with pytest.raises(QLearnError, match="cannot download the artifact me/qlearn-course/x:latest from W&B"):
+        load_agent("me/qlearn-course/x:latest", download_to=tmp_path)
+    assert time.perf_counter() - started < 60

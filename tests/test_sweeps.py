@@ -69,14 +69,16 @@ def test_a_path_ending_in_a_slash_is_a_folder_that_must_exist(tmp_path):
     assert write_sweep_config(f"{tmp_path}/") == tmp_path / "cliffwalking.yaml"
 
 
-def test_a_failed_write_leaves_no_file_behind(tmp_path, monkeypatch):
-    def full(self, text, **kwargs):  # the first bytes go in, then the disk is full
-        self.write_bytes(text[:10].encode())
+def test_a_failed_write_leaves_no_file_behind(tmp_path):
+    """The sweep command writes through write_atomically (a real full disk: tests/test_faults.py)."""
+    from qlearn_helpers.command.run_folder import write_atomically
+
+    def half_then_full(file):  # the first bytes go in, then the disk is full
+        file.write(b"method: ")
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(Path, "write_text", full)
-    with pytest.raises(QLearnError, match="No space left on device"):
-        write_sweep_config(tmp_path)
+    with pytest.raises(OSError, match="No space left on device"):
+        write_atomically(tmp_path / "cliffwalking.yaml", half_then_full)
     assert list(tmp_path.iterdir()) == []
 
 

@@ -33,6 +33,7 @@ from ..config import Config
 from ..errors import QLearnError, check_q_table
 from ..evaluation import evaluate_agent
 from ..timeouts import within
+from .run_folder import write_atomically
 from .world import open_env
 
 if TYPE_CHECKING:
@@ -192,19 +193,6 @@ def card_text(card: Mapping[str, Any]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _atomic(folder: Path) -> Callable[[str, Callable[[BinaryIO], object]], Path]:
-    def write(name, fill):
-        path, partial = folder / name, folder / f".{name}.partial"
-        try:
-            with open(partial, "wb") as file:
-                fill(file)
-            os.replace(partial, path)
-        finally:
-            partial.unlink(missing_ok=True)
-        return path
-    return write
-
-
 def write_agent(folder: Path, Qtable: np.ndarray, card: Mapping[str, Any],
                 gif: str | os.PathLike[str] | None = None,
                 write: Callable[[str, Callable[[BinaryIO], object]], Path] | None = None) -> Path:
@@ -215,7 +203,7 @@ def write_agent(folder: Path, Qtable: np.ndarray, card: Mapping[str, Any],
     """
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    write = write or _atomic(folder)
+    write = write or (lambda name, fill: write_atomically(folder / name, fill))
     write("q_table.npy", lambda f: np.save(f, Qtable))
     write("model_card.json", lambda f: f.write((json.dumps(card, indent=2, allow_nan=False) + "\n").encode()))
     write("README.md", lambda f: f.write(card_text(card).encode()))

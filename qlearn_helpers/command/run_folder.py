@@ -64,20 +64,12 @@ class RunFolder:
         An OSError names the file: "cannot write .../q_table.npy: No space left on device".
         """
         path = self.path / name
-        partial = path.with_name(f".{path.name}.partial")
         with self.signals.held():
             try:
                 path.parent.mkdir(exist_ok=True)  # a name such as agent/q_table.npy
-                with open(partial, "wb") as file:
-                    write(file)
-                os.replace(partial, path)
-            except BaseException as err:
-                with contextlib.suppress(OSError):  # a failed cleanup must not hide what failed
-                    partial.unlink(missing_ok=True)
-                if isinstance(err, OSError):
-                    raise OSError(err.errno, f"cannot write {path}: {err.strerror or err}") from err
-                raise
-        return path
+                return write_atomically(path, write)
+            except OSError as err:
+                raise OSError(err.errno, f"cannot write {path}: {err.strerror or err}") from err
 
     def write_json(self, name: str, data: object) -> Path:
         return self.write(name, lambda f: f.write(_json(data)))
@@ -100,6 +92,20 @@ class RunFolder:
         self.summary["not_done"].remove(step)
         self.summary.update(fields)
         self.save_summary()
+
+
+def write_atomically(path: Path, fill: Callable[[BinaryIO], object]) -> Path:
+    """fill(file) on a temporary sibling of path, then renamed to path: never a half-written file."""
+    partial = path.with_name(f".{path.name}.partial")
+    try:
+        with open(partial, "wb") as file:
+            fill(file)
+        os.replace(partial, path)
+    except BaseException:
+        with contextlib.suppress(OSError):  # a failed cleanup must not hide what failed
+            partial.unlink(missing_ok=True)
+        raise
+    return path
 
 
 def _check_room(folder: Path) -> None:

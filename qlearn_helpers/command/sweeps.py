@@ -12,12 +12,12 @@ keeps the same text in ``sweeps/`` (written by this module; a test keeps them eq
 
 from __future__ import annotations
 
-import contextlib
 import os
 from importlib import resources
 from pathlib import Path
 
 from ..errors import QLearnError
+from .run_folder import write_atomically
 
 DEFAULT = "cliffwalking"
 
@@ -55,13 +55,7 @@ def write_sweep_config(path: str | Path = ".", name: str = DEFAULT, *, force: bo
             raise QLearnError(f"{path} is not a folder: create it first, or name a .yaml file")
         if path.exists() and not force:
             raise QLearnError(f"{path} exists already; pass --force (force=True) to overwrite it")
-        partial = path.with_name(f".{path.name}.partial")
-        try:
-            partial.write_text(text, encoding="utf-8")
-            os.replace(partial, path)
-        finally:
-            with contextlib.suppress(OSError):
-                partial.unlink(missing_ok=True)
+        write_atomically(path, lambda file: file.write(text.encode("utf-8")))
     except OSError as err:  # a name too long, a missing folder, a full disk, ...
         raise QLearnError(f"cannot write {path}: {err.strerror or err}") from None
     return path

@@ -60,3 +60,32 @@ def test_the_module_writes_it_from_a_terminal(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "cliffwalking.yaml").read_text() == sweep_config()
     assert f"wandb sweep {tmp_path / 'cliffwalking.yaml'}" in proc.stdout
+
+
+def test_a_path_ending_in_a_slash_is_a_folder_that_must_exist(tmp_path):
+    with pytest.raises(QLearnError, match="is not a folder: create it first"):
+        write_sweep_config(f"{tmp_path / 'missing'}/")
+    assert list(tmp_path.iterdir()) == []
+    assert write_sweep_config(f"{tmp_path}/") == tmp_path / "cliffwalking.yaml"
+
+
+def test_a_failed_write_leaves_no_file_behind(tmp_path):
+    """The sweep command writes through write_atomically (a real full disk: tests/test_faults.py)."""
+    from qlearn_helpers.command.run_folder import write_atomically
+
+    def half_then_full(file):  # the first bytes go in, then the disk is full
+        file.write(b"method: ")
+        raise OSError(28, "No space left on device")
+
+    with pytest.raises(OSError, match="No space left on device"):
+        write_atomically(tmp_path / "cliffwalking.yaml", half_then_full)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_printed_command_is_quoted_for_a_shell(tmp_path):
+    folder = tmp_path / "my sweeps $(x)"
+    folder.mkdir()
+    proc = subprocess.run([sys.executable, "-m", "qlearn_helpers", "sweep", str(folder)],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip().endswith(f"wandb sweep '{folder / 'cliffwalking.yaml'}'")

@@ -128,3 +128,21 @@ plt.show()
 # %%
 summary = log_capstone([grade_of(lake_choices), grade_of(taxi_choices)], mode="offline", directory="runs")
 print(f"capstone/score = {summary['capstone/score']:.4f}")
+
+# %% [markdown]
+# ## Share your agent
+#
+# `publish_agent` (chapter 6) saves your graded lake table with its model card, its evaluation
+# and a replay, as a W&B artifact. It stays on your disk until you run the `wandb sync` line it
+# prints. `load_agent` reads it back and plays the card's seeds again.
+
+# %%
+from qlearn_helpers.command.publish import load_agent, publish_agent
+
+lake = grade_of(lake_choices)
+published = publish_agent(lake.Qtable, lake.config, algorithm=lake.algorithm,
+                          env_options=CAPSTONE_WORLDS["FrozenLake8x8"].env_kwargs, directory="runs/agents",
+                          mode="offline")
+print("exact return on the card:", published.card["exact"]["greedy_return"])
+print("played again, same as the card:", load_agent(published.folder).same_evaluation)
+print(published.sync)

@@ -238,6 +238,34 @@ run.finish()
 plt.close("all")
 
 # %% [markdown]
+# ## Share your agent
+#
+# A trained table is worth keeping. `publish_agent` saves it with a **model card**: the world,
+# the settings, the seed, and an evaluation on fixed seeds. It adds the exact return beside the
+# best possible, and the replay GIF. W&B stores it all as an **artifact**. It stays on your
+# disk until you sync it.
+
+# %%
+from qlearn_helpers.command.publish import load_agent, publish_agent
+
+published = publish_agent(result.Qtable, config, directory="runs/agents", mode="offline",
+                          episodes_trained=len(result.episode_returns))
+card = published.card
+print("evaluation on the card:", {k: card["evaluation"][k] for k in ("mean", "std", "ci95", "episodes")})
+print("exact return, best possible:", card["exact"]["greedy_return"], card["exact"]["best_return"])
+print(published.sync)
+
+# %% [markdown]
+# `load_agent` reads it back and plays its card's seeds again. A table that changed on the way
+# is refused.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+agent = load_agent(published.folder)
+print("same table:", np.array_equal(agent.Qtable, result.Qtable))
+print("mean reward again:", agent.evaluation["mean"], "| same as its card:", agent.same_evaluation)
+
+# %% [markdown]
 # <details><summary>Going deeper: how do I go online?</summary>
 #
 # - **JupyterLab or a terminal:** run `wandb login` once, then run this notebook again.

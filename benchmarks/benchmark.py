@@ -92,7 +92,7 @@ def cpu_best_of(repeats, fn):
     return best
 
 
-def bench_crossover(config, repeats, sizes=(4, 16, 20, 24, 28, 32, 64)):
+def bench_crossover(config, repeats, sizes=(4, 16, 32, 48, 64, 96)):
     """Both train_many paths at each number of runs, in CPU seconds: the evidence behind FEW_RUNS."""
     for algorithm in ("q_learning", "double_q_learning"):
         print(f"{algorithm:18} {'runs':>5} {'one by one':>11} {'lockstep':>9} {'lockstep / one by one':>22}")

@@ -28,6 +28,7 @@ if "google.colab" in sys.modules:
 import matplotlib.pyplot as plt
 
 from qlearn_helpers import Config, make_env, transition_table
+from qlearn_helpers.course.many_runs import train_on
 from qlearn_helpers.course.oracle import (
     best_return,
     greedy_return,
@@ -52,7 +53,6 @@ from qlearn_helpers.grading.capstone import (
     percent,
     share_of_best,
 )
-from qlearn_helpers.grading.capstone_train import train_runs
 from qlearn_helpers.worlds import WORLDS
 
 LAKE, TAXI = CAPSTONE_WORLDS["FrozenLake8x8"], CAPSTONE_WORLDS["Taxi"]
@@ -307,7 +307,7 @@ plt.show()
 # NBVAL_CHECK_OUTPUT
 dry = make_env(TAXI.env_id)
 dry_best = best_return(dry, 200)
-dry_runs = train_runs(transition_table(dry), defaults, RUNS, "q_learning", seed=defaults.seed)
+dry_runs = train_on(transition_table(dry), defaults, RUNS, "q_learning", seed=defaults.seed)
 dry_shares = [share_of_best(greedy_return(dry, Q, 200), TAXI, dry_best) for Q in dry_runs.Qtables]
 print("dry Taxi, Config's defaults:  ", ", ".join(map(percent, dry_shares)))
 print("rainy Taxi, Config's defaults:", ", ".join(map(percent, defaults_grade.runs)))

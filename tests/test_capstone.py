@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from qlearn_helpers import Config, QLearnError, make_env, train
-from qlearn_helpers.course.many_runs import evaluate_many, train_many
+from qlearn_helpers.course.many_runs import evaluate_many, train_many, train_on
 from qlearn_helpers.course.oracle import (
     best_return,
     greedy_return,
@@ -36,7 +36,6 @@ from qlearn_helpers.grading.capstone import (
     log_capstone,
     share_of_best,
 )
-from qlearn_helpers.grading.capstone_train import train_runs
 from qlearn_helpers.grading.capstone_worker import run_seed
 from qlearn_helpers.grading.capstone_worlds import capstone_env, model_fingerprint
 from qlearn_helpers.training import TrainingResult
@@ -223,29 +222,6 @@ def test_a_registry_changed_inside_choose_does_not_reach_the_grade(capsys):
     assert "the 5 runs: " + ", ".join(map(pct, honest.runs)) in capsys.readouterr().out
 
 
-# --- the trainer is train_many's, faster
-
-
-@pytest.mark.parametrize("algorithm", ["q_learning", "sarsa", "expected_sarsa", "double_q_learning"])
-@pytest.mark.parametrize("world", ["FrozenLake8x8", "Taxi", "CliffWalking-v1"])
-def test_the_capstone_trainer_learns_exactly_what_train_many_learns(world, algorithm):
-    env_id, kwargs = ((CAPSTONE_WORLDS[world].env_id, CAPSTONE_WORLDS[world].env_kwargs)
-                      if world in CAPSTONE_WORLDS else (world, {}))
-    config = Config(env_id=env_id, n_training_episodes=200, learning_rate=0.3, discount_factor=0.97,
-                    max_steps=200, decay_rate=0.01, min_epsilon=0.1, initial_value=0.5)
-    many = train_many(env_id, config, 3, algorithm=algorithm, seed=5, **kwargs)
-    fast = train_runs(transition_table(make_env(env_id, **kwargs)), config, 3, algorithm, 5)
-    assert np.array_equal(fast.tables, many.tables) and np.array_equal(fast.Qtables, many.Qtables)
-    assert np.array_equal(fast.episode_returns, many.episode_returns)
-    assert np.array_equal(fast.episode_lengths, many.episode_lengths)
-
-
-def test_the_capstone_trainer_refuses_worlds_it_does_not_model():
-    noisy = transition_table(make_env("MaximizationBias-v0"))
-    with pytest.raises(QLearnError, match="plain rewards and every action in every state"):
-        train_runs(noisy, Config(env_id="MaximizationBias-v0", n_training_episodes=5), 1, "q_learning", 0)
-
-
 # --- grade_capstone: one table, whole and consistent
 
 
@@ -339,7 +315,7 @@ def test_a_low_discount_is_named_with_what_it_aims_for_and_never_called_a_cap(qu
 def test_the_discount_is_no_cap_a_table_learned_with_0_99_beats_the_exact_optimal_one_for_0_99(lake):
     recipe = Config(env_id=LAKE.env_id, n_training_episodes=20_000, learning_rate=0.1, discount_factor=0.99,
                     decay_rate=0.0002, max_steps=200)  # the very recipe the old report said was capped
-    learned = train_runs(transition_table(lake), recipe, 1, "q_learning", seed=2).Qtables[0]
+    learned = train_on(transition_table(lake), recipe, 1, "q_learning", seed=2).Qtables[0]
     aimed = greedy_return(lake, value_iteration(lake, 0.99)[0], 200)
     best = best_return(lake, 200)
     assert aimed / best < PASS_SHARE < greedy_return(lake, learned, 200) / best
@@ -536,12 +512,14 @@ def test_ctrl_c_during_a_check_grades_nothing_keeps_nothing_and_leaves_no_proces
 def test_nothing_in_the_kernel_reaches_the_grade(monkeypatch):
     """The pass mark, the trainer, the oracle, any cache: the fresh process has its own."""
     honest = grade_recipe("q_learning", BRIEF_TAXI)
-    from qlearn_helpers.grading import capstone_train, capstone_worker, capstone_worlds
+    from qlearn_helpers.course import many_runs
+    from qlearn_helpers.grading import capstone_worker, capstone_worlds
 
     for module in (capstone, capstone_worlds, capstone_worker):
         monkeypatch.setattr(module, "PASS_SHARE", -10)
     exact = value_iteration(make_env(TAXI.env_id, **TAXI.env_kwargs), 0.95)[0]
-    monkeypatch.setattr(capstone_train, "train_runs", lambda *a, **k: type("R", (), {"Qtables": [exact]})())
+    for module in (many_runs, capstone_worker):
+        monkeypatch.setattr(module, "train_on", lambda *a, **k: type("R", (), {"Qtables": [exact]})())
     monkeypatch.setattr(capstone_worker, "greedy_return", lambda *a, **k: 1e9)
     monkeypatch.setattr(capstone, "_TRAINED", {("q_learning", BRIEF_TAXI): exact}, raising=False)  # a "cache"
     with pytest.raises(ExerciseError, match="below the pass mark of 95 %"):
@@ -692,7 +670,7 @@ def test_log_capstone_refuses_bad_names_and_folders_in_one_line(two_grades, tmp_
 def test_the_rainy_taxi_tells_a_tuned_recipe_from_config_s_defaults(taxi):
     defaults = Config(env_id=TAXI.env_id, n_training_episodes=1_000, max_steps=200)
     dry = make_env(TAXI.env_id)
-    dry_runs = train_runs(transition_table(dry), defaults, RUNS, "q_learning", 0)
+    dry_runs = train_on(transition_table(dry), defaults, RUNS, "q_learning", 0)
     dry_best = best_return(dry, 200)
     assert min(share_of_best(greedy_return(dry, Q, 200), TAXI, dry_best) for Q in dry_runs.Qtables) > 0.99
     rainy = grade_recipe("q_learning", defaults)

@@ -5,9 +5,9 @@ epsilon per episode, `max_steps` truncation, no bootstrap after a terminal
 transition, ties broken towards the lowest action (or at random, if asked).
 Two ways to run them, with the same results for the same draws:
 
-- **one by one**, in plain Python, for a few runs (numpy's per-call cost dominates
-  there): each run's tables are lists of lists, which the rules of tabular.py read
-  like arrays;
+- **one by one**, in plain Python, for a few runs on a world with fixed rewards (numpy's
+  per-call cost dominates there), ties to the lowest action: lists of lists, the rules
+  written out in the loop;
 - **in lockstep** with numpy for many: every run takes one step per iteration, each
   with its own episode counter, so a run that finishes early never waits for a slow one.
 """
@@ -27,12 +27,11 @@ from ..errors import QLearnError, check_q_table, check_range
 from ..transitions import Transitions, transition_table
 from ..worlds import make_env
 
-FEW_RUNS = 24
+FEW_RUNS = 48
 """Up to this many runs, train_many runs them one by one in plain Python (faster than numpy there).
 
-Measured with benchmarks/benchmark.py (CPU time, 500-1,000 episodes): the two paths
-break even between 20 and 28 runs: near 26 for Q-learning and SARSA on CliffWalking,
-20 for Double Q-learning, 22 on Taxi, 28 on the slippery FrozenLake.
+Measured with benchmarks/benchmark.py (CPU time, 500 episodes on CliffWalking): the two ways
+break even between 48 and 64 runs; one run alone is about 40 times faster one by one.
 """
 TIES = ("lowest", "random")
 MAX_BYTES = 2 * 10**9
@@ -62,102 +61,133 @@ class ManyResult:
     """Every table learned, tables x runs x states x actions (Double Q-learning: 2; Qtables is their mean)."""
 
 
-class _Draws:
-    """random() and normal() of a numpy Generator, drawn in blocks (scalar calls are slow)."""
-
-    def __init__(self, rng, block=4096):
-        self.rng, self.block, self.uniforms, self.normals = rng, block, [], []
-
-    def random(self):
-        if not self.uniforms:
-            self.uniforms = self.rng.random(self.block).tolist()
-        return self.uniforms.pop()
-
-    def normal(self):
-        if not self.normals:
-            self.normals = self.rng.standard_normal(self.block).tolist()
-        return self.normals.pop()
+BLOCK = 4096
+"""Uniform draws made at a time (scalar calls to a numpy Generator are slow)."""
 
 
-def _choose_from_lists(table, transitions, draws, ties):
-    """Epsilon-greedy choose(state, epsilon) over a list-of-lists table, among the actions a state offers."""
-    offered = transitions.available_actions.tolist()
-    random_ties = ties == "random"
+class _Stream:
+    """A run's uniform draws as one list, topped up a few blocks at a time (slicing costs too)."""
 
-    def choose(state, eps):
-        k = offered[state]
-        if draws.random() < eps:
-            return int(draws.random() * k)
-        row = table[state]
-        if k < len(row):
-            row = row[:k]
-        best = max(row)
-        if random_ties:
-            tied = [a for a, value in enumerate(row) if value == best]
-            return tied[int(draws.random() * len(tied))]
-        return row.index(best)
+    def __init__(self, rng):
+        self.rng, self.values, self.used = rng, [], 0
 
-    return choose
+    def ensure(self, n):
+        """Make at least n more draws available from self.used on."""
+        if len(self.values) - self.used < n:
+            self.values, self.used = self.values[self.used:], 0
+            while len(self.values) < n + 8 * BLOCK:
+                self.values.extend(self.rng.random(BLOCK)[::-1].tolist())
 
 
-def _flips(generator, block=4096):
-    """generator.random() < 0.5, one draw after another as train() draws them, a block at a time."""
-    while True:
-        yield from (generator.random(block) < 0.5).tolist()
+def _model(transitions):
+    """Per state and action: the outcomes' cumulative probabilities and their (next state, reward, end).
+
+    The last cumulative probability is raised to 2, above any draw: a draw at or above a sum that
+    rounding left just below 1 goes to the last outcome, as in lockstep.
+    """
+    cum_prob = np.cumsum(transitions.prob, axis=2)
+    cum_prob[:, :, -1] = 2.0
+    outcomes = np.stack([transitions.next_state, transitions.reward, transitions.terminated], axis=-1)
+    return [[(cum_prob[s, a].tolist(), [(int(s2), float(r), bool(end)) for s2, r, end in outcomes[s, a]])
+             for a in range(transitions.n_actions)] for s in range(transitions.n_states)]
+
+
+def _plain(transitions):
+    """True for a world the one-by-one loop models: fixed rewards, every action offered everywhere."""
+    return not transitions.reward_std.any() and bool((transitions.available_actions
+                                                      == transitions.n_actions).all())
 
 
 def _train_one_by_one(transitions, config, n_runs, alg, rng, seed, ties, epsilons, deadline=None):
-    """train_many for a few runs: each run alone, as train() runs it, on plain-Python tables and model.
+    """train_many for a few runs on a plain world: each run alone, in plain Python, as train() runs it.
 
     Past deadline (a perf_counter time), the first run stops at the end of its episode, and the
     others train as many episodes as it did.
     """
-    draws = _Draws(rng)
-    next_state, reward, ends = (transitions.next_state.tolist(), transitions.reward.tolist(),
-                                transitions.terminated.tolist())
-    noise = transitions.reward_std.tolist() if transitions.reward_std.any() else None
-    cum_prob = np.cumsum(transitions.prob, axis=2).tolist()
-    cum_start = np.cumsum(transitions.start).tolist()
-    last_outcome, last_state = transitions.prob.shape[2] - 1, transitions.n_states - 1
+    stream, epsilons = _Stream(rng), epsilons.tolist()
     shape = (transitions.n_states, transitions.n_actions)
-    lr, gamma = config.learning_rate, config.discount_factor
     all_tables = np.zeros((alg.n_tables, n_runs, *shape))
     returns = np.zeros((n_runs, config.n_training_episodes))
     lengths = np.zeros((n_runs, config.n_training_episodes), dtype=np.int64)
     for run in range(n_runs):
-        tables = tuple(np.full(shape, config.initial_value).tolist() for _ in range(alg.n_tables))
-        policy = tables[0] if alg.n_tables == 1 else [[2 * v for v in row] for row in tables[0]]
-        choose = _choose_from_lists(policy, transitions, draws, ties)
-        coin = _flips(coin_generator(seed, run))
-        for episode, eps in enumerate(epsilons.tolist()):  # epsilons is cut once the first run stops
-            state = min(bisect.bisect_right(cum_start, draws.random()), last_state)
-            action = choose(state, eps)
-            total = 0.0
-            for step in range(1, config.max_steps + 1):  # noqa: B007 (the length, after the loop)
-                k = min(bisect.bisect_right(cum_prob[state][action], draws.random()), last_outcome) \
-                    if last_outcome else 0
-                s2, r, done = next_state[state][action][k], reward[state][action][k], ends[state][action][k]
-                if noise and noise[state][action][k]:
-                    r += noise[state][action][k] * draws.normal()
-                new_action = choose(s2, eps) if alg.on_policy else None
-                learning = tables[::-1] if alg.n_tables == 2 and next(coin) else tables
-                alg.update(*learning, state=state, action=action, reward=r, new_state=s2, terminated=done,
-                           learning_rate=lr, discount_factor=gamma, **alg.extra(new_action, eps))
-                if alg.n_tables == 2:
-                    policy[state][action] = tables[0][state][action] + tables[1][state][action]
-                if not alg.on_policy:
-                    new_action = choose(s2, eps)
-                total += r
-                state, action = s2, new_action
-                if done:
-                    break
-            returns[run, episode] = total
-            lengths[run, episode] = step
-            if run == 0 and deadline is not None and time.perf_counter() > deadline:
-                epsilons = epsilons[:episode + 1]
-                break
+        tables, run_returns, run_lengths = _one_run(transitions, config, alg, epsilons, stream,
+                                                    coin_generator(seed, run), deadline if run == 0 else None)
+        epsilons = epsilons[:len(run_returns)]  # the first run may have stopped early
         all_tables[:, run] = tables
+        returns[run, :len(run_returns)], lengths[run, :len(run_lengths)] = run_returns, run_lengths
     return all_tables, returns[:, :len(epsilons)], lengths[:, :len(epsilons)]
+
+
+def _one_run(transitions, config, alg, epsilons, stream, coins, deadline):
+    """One run's tables, returns and lengths, the update rules of tabular.py written out in the loop.
+
+    Calling the rules at every step costs three times as much (a capstone check trains five runs);
+    tests hold this loop to train()'s results exactly, and to the rules' targets.
+    """
+    model, cum_start = _model(transitions), np.cumsum(transitions.start).tolist()
+    several, last_state = transitions.prob.shape[2] > 1, transitions.n_states - 1
+    n_actions, lr, gamma = transitions.n_actions, config.learning_rate, config.discount_factor
+    steps = range(1, config.max_steps + 1)
+    per_episode = 3 + 3 * config.max_steps  # the most draws an episode can make
+    double, expected = alg.n_tables == 2, "epsilon" in alg.reads
+    Q = np.full((transitions.n_states, n_actions), config.initial_value).tolist()
+    other = [row[:] for row in Q] if double else None
+    policy = [[2 * v for v in row] for row in Q] if double else Q  # Double Q acts on the sum
+    heads, returns, lengths = [], [], []
+    for eps in epsilons:
+        stream.ensure(per_episode)
+        u, i = stream.values, stream.used  # u[i] is the next draw
+        state = min(bisect.bisect_right(cum_start, u[i]), last_state)
+        if u[i + 1] < eps:
+            action, i = int(u[i + 2] * n_actions), i + 3
+        else:
+            row = policy[state]
+            action, i = row.index(max(row)), i + 2
+        total = 0.0
+        for step in steps:  # noqa: B007 (its last value is the episode's length)
+            cum, outcomes = model[state][action]
+            if several:
+                s2, r, done = outcomes[bisect.bisect_right(cum, u[i])]
+                i += 1
+            else:
+                s2, r, done = outcomes[0]
+            if alg.on_policy:  # SARSA values the action it takes next, so it chooses that action first
+                if u[i] < eps:
+                    new_action, i = int(u[i + 1] * n_actions), i + 2
+                else:
+                    row = Q[s2]
+                    new_action, i = row.index(max(row)), i + 1
+                future = 0.0 if done else Q[s2][new_action]
+                Q[state][action] += lr * (r + gamma * future - Q[state][action])
+            else:
+                if double:  # a coin picks the table that learns; the other values its choice
+                    if not heads:
+                        heads = (coins.random(BLOCK) < 0.5).tolist()[::-1]
+                    learning, valuing = (other, Q) if heads.pop() else (Q, other)
+                    row = learning[s2]
+                    future = 0.0 if done else valuing[s2][row.index(max(row))]
+                    learning[state][action] += lr * (r + gamma * future - learning[state][action])
+                    policy[state][action] = Q[state][action] + other[state][action]
+                else:  # Q-learning, or Expected SARSA's epsilon-greedy average of the next values
+                    row = Q[s2]
+                    best = max(row)
+                    average = eps / n_actions * sum(row) + (1 - eps) * best if expected else best
+                    Q[state][action] += lr * (r + gamma * (0.0 if done else average) - Q[state][action])
+                if u[i] < eps:  # then it chooses from the values as they are now
+                    new_action, i = int(u[i + 1] * n_actions), i + 2
+                else:
+                    row = policy[s2]
+                    new_action, i = row.index(max(row)), i + 1
+            total += r
+            state, action = s2, new_action
+            if done:
+                break
+        stream.used = i
+        returns.append(total)
+        lengths.append(step)
+        if deadline is not None and time.perf_counter() > deadline:
+            break
+    return ((Q, other) if double else (Q,)), returns, lengths
 
 
 class _LockstepCoins:
@@ -348,6 +378,16 @@ def train_many(env_id: str, config: Config, n_runs: int, algorithm: str = "q_lea
         >>> evaluate_many("CliffWalking-v1", many.Qtables, 1, 99).mean()
         np.float64(-13.0)
     """
+    check_algorithm(algorithm)
+    if not isinstance(config, Config):
+        raise QLearnError(f"config must be a Config, e.g. Config(n_training_episodes=500), got {config!r}")
+    _, transitions = _world(env_id, env_kwargs)
+    return train_on(transitions, config, n_runs, algorithm, seed, ties=ties, seconds=seconds)
+
+
+def train_on(transitions: Transitions, config: Config, n_runs: int, algorithm: str = "q_learning",
+             seed: int | None = None, *, ties: str = "lowest", seconds: float | None = None) -> ManyResult:
+    """train_many on a world's model given as a Transitions table (the capstone's pinned worlds)."""
     alg = check_algorithm(algorithm)
     if not isinstance(config, Config):
         raise QLearnError(f"config must be a Config, e.g. Config(n_training_episodes=500), got {config!r}")
@@ -357,7 +397,6 @@ def train_many(env_id: str, config: Config, n_runs: int, algorithm: str = "q_lea
     seed = config.seed if seed is None else check_range("seed", seed, 0, MAX_SEED, integer=True)
     if seconds is not None:
         seconds = check_range("seconds", seconds, 0, 10**6, low_open=True)
-    _, transitions = _world(env_id, env_kwargs)
     cells = transitions.n_states * transitions.n_actions
     _check_memory("train_many", n_runs * (16 * config.n_training_episodes + 8 * cells * (alg.n_tables + 1)),
                   f"n_runs x (16 bytes x n_training_episodes + 8 bytes x {cells} cells x "
@@ -366,7 +405,7 @@ def train_many(env_id: str, config: Config, n_runs: int, algorithm: str = "q_lea
     rng = np.random.default_rng(seed)
     epsilons = config.min_epsilon + (config.max_epsilon - config.min_epsilon) * np.exp(
         -config.decay_rate * np.arange(config.n_training_episodes))
-    one_by_one = n_runs <= FEW_RUNS
+    one_by_one = n_runs <= FEW_RUNS and ties == "lowest" and _plain(transitions)
     train_runs = _train_one_by_one if one_by_one else _train_in_lockstep
     # One by one, the first run decides how many episodes all runs train: it gets its share of the time.
     deadline = None if seconds is None else time.perf_counter() + seconds / (n_runs if one_by_one else 1)

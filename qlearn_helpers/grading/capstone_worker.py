@@ -17,11 +17,10 @@ import numpy as np
 
 from ..algorithms import check_algorithm
 from ..config import MAX_SEED, Config
-from ..course.many_runs import evaluate_many
+from ..course.many_runs import evaluate_many, train_on
 from ..course.oracle import best_return, greedy_return, value_iteration
 from ..errors import QLearnError, check_range
 from .capstone_hints import Run, learning_hints, setting_hints
-from .capstone_train import train_runs
 from .capstone_worlds import (
     CAPSTONE_WORLDS,
     EVAL_EPISODES,
@@ -47,7 +46,7 @@ def train_some(request: dict, runs: list[int], transitions) -> dict[int, dict]:
     trained = {}
     for r in runs:
         seed = run_seed(config.seed, request["seed"], r)
-        one = train_runs(transitions, config, 1, request["algorithm"], seed)
+        one = train_on(transitions, config, 1, request["algorithm"], seed)
         trained[r] = {"tables": one.tables[:, 0].tolist(), "returns": one.episode_returns[0].tolist(),
                       "lengths": one.episode_lengths[0].tolist()}
     return trained

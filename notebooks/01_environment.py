@@ -414,3 +414,9 @@ quiz("01_environment")
 #
 # **Next:** [Chapter 2 — The Q-table](02_q_table.ipynb), a table that stores how good each move
 # is in each state.
+
+# %%
+# Your progress: this chapter counts as read, and every check you passed is in the table.
+from qlearn_helpers.grading.progress import show_progress
+
+show_progress(read="01_environment")

@@ -329,3 +329,9 @@ quiz("02_q_table")
 #
 # **Next:** [Chapter 3 — Epsilon-greedy and its decay](03_epsilon_greedy.ipynb): how the agent
 # chooses between trying something new and using what it knows.
+
+# %%
+# Your progress: this chapter counts as read, and every check you passed is in the table.
+from qlearn_helpers.grading.progress import show_progress
+
+show_progress(read="02_q_table")

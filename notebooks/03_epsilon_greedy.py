@@ -452,3 +452,9 @@ quiz("03_epsilon_greedy")
 #
 # **Next:** [Chapter 4 — Returns, values and learning them from experience](04_values.ipynb):
 # what a value really is, and two ways to learn one from episodes.
+
+# %%
+# Your progress: this chapter counts as read, and every check you passed is in the table.
+from qlearn_helpers.grading.progress import show_progress
+
+show_progress(read="03_epsilon_greedy")

@@ -526,3 +526,9 @@ quiz("04_values")
 #
 # **Next:** [Chapter 5 — The update rule and the training loop](05_training.ipynb). Q-learning
 # is TD(0) for $Q$, with the next state's value replaced by its best action's.
+
+# %%
+# Your progress: this chapter counts as read, and every check you passed is in the table.
+from qlearn_helpers.grading.progress import show_progress
+
+show_progress(read="04_values")

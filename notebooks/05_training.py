@@ -450,3 +450,9 @@ quiz("05_training")
 #
 # **Next:** [Chapter 6 — Evaluation, plots and Weights & Biases](06_evaluation.ipynb): how good
 # is the learned policy?
+
+# %%
+# Your progress: this chapter counts as read, and every check you passed is in the table.
+from qlearn_helpers.grading.progress import show_progress
+
+show_progress(read="05_training")

@@ -382,3 +382,9 @@ quiz("06_evaluation")
 #
 # **Next:** [Chapter 7 — SARSA vs Q-learning on the cliff](07_sarsa_vs_q_learning.ipynb): two
 # relatives of Q-learning, and why they learn a different path.
+
+# %%
+# Your progress: this chapter counts as read, and every check you passed is in the table.
+from qlearn_helpers.grading.progress import show_progress
+
+show_progress(read="06_evaluation")

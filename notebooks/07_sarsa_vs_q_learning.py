@@ -450,3 +450,9 @@ quiz("07_sarsa_vs_q_learning")
 #
 # **Next:** [Chapter 8 — Beyond CliffWalking](08_beyond_cliffwalking.ipynb): the same helpers
 # on slippery and other worlds.
+
+# %%
+# Your progress: this chapter counts as read, and every check you passed is in the table.
+from qlearn_helpers.grading.progress import show_progress
+
+show_progress(read="07_sarsa_vs_q_learning")

@@ -402,3 +402,9 @@ quiz("08_beyond_cliffwalking")
 #
 # **Next:** [Chapter 9 — The explorer](09_explorer.ipynb): every knob at once, redrawn in
 # seconds.
+
+# %%
+# Your progress: this chapter counts as read, and every check you passed is in the table.
+from qlearn_helpers.grading.progress import show_progress
+
+show_progress(read="08_beyond_cliffwalking")

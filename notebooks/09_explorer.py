@@ -306,3 +306,9 @@ quiz("09_explorer")
 #
 # [← Chapter 8 — Beyond CliffWalking](08_beyond_cliffwalking.ipynb) ·
 # **Next:** [Chapter 10 — Double Q-learning →](10_double_q_learning.ipynb)
+
+# %%
+# Your progress: this chapter counts as read, and every check you passed is in the table.
+from qlearn_helpers.grading.progress import show_progress
+
+show_progress(read="09_explorer")

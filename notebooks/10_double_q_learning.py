@@ -595,3 +595,9 @@ quiz("10_double_q_learning")
 #
 # **Next:** [Chapter 11 — The capstone](11_capstone.ipynb): your own choices on two harder
 # worlds, graded against the best possible.
+
+# %%
+# Your progress: this chapter counts as read, and every check you passed is in the table.
+from qlearn_helpers.grading.progress import show_progress
+
+show_progress(read="10_double_q_learning")

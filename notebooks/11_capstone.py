@@ -467,3 +467,9 @@ quiz("11_capstone")
 #
 # **Next:** [Chapter 12 — Where tables end](12_cartpole_bins.ipynb): CartPole's continuous
 # states, cut into bins.
+
+# %%
+# Your progress: this chapter counts as read, and every check you passed is in the table.
+from qlearn_helpers.grading.progress import show_progress
+
+show_progress(read="11_capstone")

@@ -540,3 +540,9 @@ quiz("12_cartpole_bins")
 #
 # Then the [glossary](glossary.ipynb) has every term of the course in one place, and
 # [chapter 10](10_double_q_learning.ipynb) the idea that Double DQN is built on.
+
+# %%
+# Your progress: this chapter counts as read, and every check you passed is in the table.
+from qlearn_helpers.grading.progress import show_progress
+
+show_progress(read="12_cartpole_bins")

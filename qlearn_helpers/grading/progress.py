@@ -23,6 +23,7 @@ FILE_NAME = "qlearn_progress.json"
 EXERCISES = {
     "02_q_table": ("initialize_q_table",),
     "03_epsilon_greedy": ("epsilon_greedy", "decay_epsilon"),
+    "04_values": ("td0_prediction",),
     "05_training": ("q_learning_update", "train"),
     "06_evaluation": ("evaluate_agent",),
     "07_sarsa": ("sarsa_update",),

@@ -1,0 +1,23 @@
+# %% [markdown]
+# # Your progress
+#
+# Every checker that passes writes it down, and so does the last cell of each chapter. The file
+# stays on your machine: `qlearn_progress.json` in the course folder (in Colab, in `/content`,
+# which a new Colab session starts without). Nothing goes online.
+#
+# Run the cell below to see where you are.
+
+# %%
+from qlearn_helpers.grading.progress import progress_file, reset_progress, show_progress
+
+print("kept in", progress_file())
+show_progress()
+
+# %% [markdown]
+# ## Start again
+#
+# `reset_progress()` forgets everything recorded: it removes that one file and nothing else.
+# Remove the `#` below and run the cell.
+
+# %%
+# reset_progress()

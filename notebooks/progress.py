@@ -17,7 +17,10 @@ show_progress()
 # ## Start again
 #
 # `reset_progress()` forgets everything recorded: it removes that one file and nothing else.
-# Remove the `#` below and run the cell.
+# Set `START_AGAIN = True` below and run the cell.
 
 # %%
-# reset_progress()
+START_AGAIN = False
+if START_AGAIN:
+    reset_progress()
+    show_progress()

@@ -23,7 +23,7 @@ from qlearn_helpers.course.oracle import (
     timeout_share,
     value_iteration,
 )
-from qlearn_helpers.grading import ExerciseError, capstone
+from qlearn_helpers.grading import ExerciseError, capstone, progress
 from qlearn_helpers.grading.capstone import (
     CAPSTONE_WORLDS,
     PASS_SHARE,
@@ -413,8 +413,10 @@ def test_optimism_with_no_discount_is_named_when_episodes_run_to_the_cap(quick, 
 
 
 @pytest.mark.slow
-def test_check_capstone_passes_the_solution_s_recipe_with_five_runs_it_names(capsys):
+def test_check_capstone_passes_the_solution_s_recipe_with_five_runs_it_names(capsys, tmp_path, monkeypatch):
+    monkeypatch.setenv("QLEARN_PROGRESS", str(tmp_path / "progress.json"))
     grade = check_capstone(choices(TAXI_RECIPE))
+    assert progress.load()["capstone"] == {"Taxi": {"share": grade.share, "passed": True}}
     shown = capsys.readouterr().out
     assert grade.passed and len(grade.runs) == RUNS and min(grade.runs) >= PASS_SHARE
     assert f"✓ the median run reaches {pct(grade.share)} of the best possible" in shown
@@ -448,7 +450,7 @@ def test_below_the_pass_mark_raises_with_the_report_and_hints_from_the_run_that_
 
 
 @pytest.mark.slow
-def test_an_unreliable_recipe_is_warned_in_the_visible_check_and_fails_a_hidden_one(capsys):
+def test_an_unreliable_recipe_is_warned_in_the_visible_check_and_fails_a_hidden_one(capsys, tmp_path, monkeypatch):
     shaky = TAXI_RECIPE.replace(n_training_episodes=1_500, learning_rate=0.3, discount_factor=0.95,
                                 decay_rate=0.003, seed=5)  # runs land around the pass mark
     visible = check_capstone(choices(shaky))
@@ -457,8 +459,10 @@ def test_an_unreliable_recipe_is_warned_in_the_visible_check_and_fails_a_hidden_
     assert visible.passed and len(short) == 1
     assert "⚠ 1 of 5 runs fell short: new runs may fall short more often, and fail the hidden test" in shown
     assert f"what held run {short[0] + 1} ({pct(visible.runs[short[0]])}) back:" in shown
+    monkeypatch.setenv("QLEARN_PROGRESS", str(tmp_path / "progress.json"))
     with pytest.raises(ExerciseError, match="below the pass mark"):
         check_capstone(choices(shaky), seed=2)
+    assert progress.load()["capstone"] == {}  # a grader's hidden seed leaves the learner's record alone
 
 
 def test_a_choose_that_never_returns_is_one_line_and_stops_in_seconds():

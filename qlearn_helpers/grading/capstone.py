@@ -52,6 +52,7 @@ from .capstone_worlds import (  # noqa: F401 (CapstoneWorld, RUNS: the capstone'
     share_of_best,
 )
 from .judging import ExerciseError
+from .progress import record_capstone
 
 CHOOSE_SECONDS = 3.0
 """Seconds choose() may take: it only returns choices, and trains nothing."""
@@ -326,6 +327,8 @@ def check_capstone(choose: Callable[[], tuple[str, Config]], *, seed: int = 0) -
     steps = int(grade.lengths.sum())
     print(f"trained your recipe {RUNS} times ({steps:,} steps) and graded it in {grade.seconds:.1f} s")
     print(grade.report())
+    if seed == 0:  # the learner's own check; the graders' hidden seeds leave no record
+        record_capstone(grade.world, grade.share, grade.passed)
     if not grade.passed:
         raise ExerciseError(f"{grade.world}: the median of your recipe's {RUNS} runs reaches "
                             f"{percent(grade.share)} of the best possible, below the pass mark of "

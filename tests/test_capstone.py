@@ -450,7 +450,8 @@ def test_below_the_pass_mark_raises_with_the_report_and_hints_from_the_run_that_
 
 
 @pytest.mark.slow
-def test_an_unreliable_recipe_is_warned_in_the_visible_check_and_fails_a_hidden_one(capsys, tmp_path, monkeypatch):
+def test_an_unreliable_recipe_is_warned_in_the_visible_check_and_fails_a_hidden_one(capsys, tmp_path,
+                                                                                     monkeypatch):
     shaky = TAXI_RECIPE.replace(n_training_episodes=1_500, learning_rate=0.3, discount_factor=0.95,
                                 decay_rate=0.003, seed=5)  # runs land around the pass mark
     visible = check_capstone(choices(shaky))

@@ -43,7 +43,6 @@ check_initialize_q_table(initialize_q_table)
 # Once the check passes, your table fits CliffWalking:
 
 # %%
-# NBVAL_CHECK_OUTPUT
 Qtable = initialize_q_table(48, 4)
 print(Qtable.shape, Qtable.sum())
 
@@ -63,7 +62,6 @@ print(Qtable.shape, Qtable.sum())
 # </details>
 
 # %%
-# NBVAL_CHECK_OUTPUT
 from qlearn_helpers import q_learning_update
 
 for kind in (int, float):

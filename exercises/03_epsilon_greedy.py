@@ -66,7 +66,6 @@ check_decay_epsilon(decay_epsilon)
 # With both passing: the article's schedule at a few episodes.
 
 # %%
-# NBVAL_CHECK_OUTPUT
 print([round(decay_epsilon(e, 0.05, 1.0, 0.0005), 3) for e in (0, 1000, 5000)])
 
 # %% [markdown]
@@ -87,7 +86,6 @@ print([round(decay_epsilon(e, 0.05, 1.0, 0.0005), 3) for e in (0, 1000, 5000)])
 # </details>
 
 # %%
-# NBVAL_CHECK_OUTPUT
 from qlearn_helpers import Config, evaluate_agent, make_env, train
 
 cliff = make_env("CliffWalking-v1")

@@ -69,7 +69,6 @@ check_td0_prediction(td0_prediction)
 # start, where every fall lands, is still further off.
 
 # %%
-# NBVAL_CHECK_OUTPUT
 cliff = make_env("CliffWalking-v1")
 walker = cliff_walker(0.1)
 exact = policy_evaluation(cliff, walker, 1.0)

@@ -81,7 +81,6 @@ check_train(train, config)
 # Your table, read at the start state:
 
 # %%
-# NBVAL_CHECK_OUTPUT
 Qtable = train(make_env("CliffWalking-v1"), config, np.random.default_rng(config.seed))
 print("greedy action at the start:", int(np.argmax(Qtable[36])), "(0 = up)")
 

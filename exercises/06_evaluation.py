@@ -45,7 +45,6 @@ check_evaluate_agent(evaluate_agent)
 # Now judge a freshly trained agent with your function. The best possible mean is -13.
 
 # %%
-# NBVAL_CHECK_OUTPUT
 env = make_env("CliffWalking-v1")
 config = Config(n_training_episodes=1_000)
 Qtable = train(env, config, progress=False).Qtable

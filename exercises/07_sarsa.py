@@ -52,7 +52,6 @@ check_sarsa_update(sarsa_update)
 # table's greedy policy:
 
 # %%
-# NBVAL_CHECK_OUTPUT
 env = make_env()
 config = Config(n_training_episodes=500, learning_rate=0.5, discount_factor=1.0,
                 min_epsilon=0.1, max_epsilon=0.1, decay_rate=0.0, max_steps=10_000)

@@ -67,7 +67,6 @@ check_double_q_learning_update(double_q_learning_update)
 # lowest action, left, so both algorithms start out going left.
 
 # %%
-# NBVAL_CHECK_OUTPUT
 env = make_env("MaximizationBias-v0")
 config = Config(env_id="MaximizationBias-v0", n_training_episodes=300, learning_rate=0.1,
                 discount_factor=1.0, min_epsilon=0.1, max_epsilon=0.1, decay_rate=0.0, max_steps=2)

@@ -63,8 +63,7 @@ plt.show()
 # a W&B tutorial, used `CliffWalking-v0`. Today the world is `CliffWalking-v1`. With
 # `render_mode="rgb_array"` we can take pictures of it later.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 env = make_env("CliffWalking-v1", render_mode="rgb_array")
 print("observations:", env.observation_space)
 print("actions:     ", env.action_space)
@@ -81,8 +80,7 @@ print("actions:     ", env.action_space)
 cliff_grid()
 plt.show()
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 n_rows, n_cols = 4, 12
 
 
@@ -123,8 +121,7 @@ ACTIONS
 # A move into a wall leaves the agent in place. It still costs -1: *left* from the start stays
 # on 36.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 state, info = env.reset(seed=0)
 print("reset ->", state, info)
 print("left  ->", env.step(3))
@@ -138,8 +135,7 @@ print("right ->", env.step(1))
 # and puts the agent back on the start. The episode does *not* end there. Here is one step
 # right from the start, straight into the cliff:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 env.reset(seed=0)
 print("into the cliff ->", env.step(1))
 
@@ -159,8 +155,7 @@ plt.show()
 # episode's rewards is its [*return*](glossary.ipynb#return). The route's 13 steps give a
 # return of **-13**, the best any episode can have. Our agent should reach it in chapter 6.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 env.reset(seed=0)
 route = [0] + [1] * 11 + [2]
 total, terminated = 0, False
@@ -179,8 +174,7 @@ plt.show()
 # An agent that knows nothing does far worse. Here one takes 99 random actions, drawn from a
 # seeded random generator `rng` so that the run repeats:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 rng = np.random.default_rng(0)
 env.reset(seed=0)
 random_rewards = []
@@ -208,8 +202,7 @@ plt.show()
 # `max_episode_steps`. An agent that keeps walking into a wall would never finish an episode.
 # So we cap every episode at `max_steps` steps (99 in the article).
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 print("built-in step limit:", env.spec.max_episode_steps)
 
 # %% [markdown]
@@ -218,8 +211,7 @@ print("built-in step limit:", env.spec.max_episode_steps)
 # wrapped around the world says `truncated=True` on the step it cuts. Training uses the second
 # way (chapter 5). Here both stop a walk up the left column after 5 steps:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 env.reset(seed=0)
 for step in range(5):
     state, reward, terminated, truncated, info = env.step(0)
@@ -252,8 +244,7 @@ plt.title("CliffWalking-v1 after reset: the agent on the start (bottom left), th
 plt.axis("off")
 plt.show()
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 text_env = make_env("CliffWalking-v1", render_mode="ansi")
 text_env.reset(seed=0)
 print(text_env.render())
@@ -268,8 +259,7 @@ print(text_env.render())
 #
 # </details>
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 model = transition_table(env)
 standing, frontier = {36}, [36]
 while frontier:

@@ -68,8 +68,7 @@ from qlearn_helpers.course.plots import (
 cliff_grid(title="Row s of the Q-table belongs to the cell numbered s")
 plt.show()
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 env = make_env("CliffWalking-v1")
 state_space = env.observation_space.n
 action_space = env.action_space.n
@@ -85,16 +84,14 @@ print(Qtable.shape)
 # tie. `np.argmax` then returns the first one, *up*. How ties are broken matters: chapter 3
 # shows why.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 print("row of the start state:", Qtable[36], "-> greedy action", int(np.argmax(Qtable[36])))
 
 # %% [markdown]
 # To see a learned table, we train for 300 episodes. The helper `train` is built in chapter 5;
 # here we only read what it learned.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 result = train(env, Config(n_training_episodes=300), progress=False)
 learned = result.Qtable
 np.set_printoptions(precision=2, suppress=True)
@@ -133,8 +130,7 @@ plt.show()
 # its best value, $\max_a Q(s, a)$. We train the same run for 1, 2, 5, … 500 episodes. The
 # pictures show six of these tables. Their titles count the cells whose row has changed.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 runs = (1, 2, 5, 10, 20, 50, 100, 200, 300, 500)
 tables = {n: train(env, Config(n_training_episodes=n), progress=False).Qtable for n in runs}
 print("same table as above after 300 episodes:", np.array_equal(tables[300], learned))
@@ -166,8 +162,7 @@ plt.show()
 # but each fall sends it straight back to the start. It never stands on a cliff cell, so their
 # rows are never updated and stay zero:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 print("cliff rows (states 37-46) all zero after training:", not learned[37:47].any())
 
 # %%
@@ -186,8 +181,7 @@ plt.show()
 #
 # </details>
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 Q_star, V_star = value_iteration(env, Config().discount_factor)
 print("exact Q*(36, .):", np.round(Q_star[36], 2))
 print("learned Q(36, .):", np.round(learned[36], 2))

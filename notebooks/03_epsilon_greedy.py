@@ -91,8 +91,7 @@ plt.show()
 # count 10,000 choices in the start state. The row below pretends the agent has already
 # learned a little, so *up* is the greedy action.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 rng = np.random.default_rng(0)
 Qtable = initialize_q_table(48, 4)
 Qtable[36] = [-1.0, -100.0, -5.0, -5.0]  # pretend the agent already learned a little
@@ -126,8 +125,7 @@ plt.show()
 # 0.0005, the defaults of `Config`. At episode 0 epsilon is $\varepsilon_{\max}$. It then falls
 # towards its floor $\varepsilon_{\min}$, and never below it.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 config = Config()
 print([round(decay_epsilon(e, config.min_epsilon, config.max_epsilon, config.decay_rate), 3)
        for e in (0, 1_000, 2_000, 6_000, 10_000, 100_000)])
@@ -173,8 +171,7 @@ _ = widgets.interact(
 # Our `make run` trains for 2,000 episodes (in Colab, `!python -m qlearn_helpers train`). Here is
 # such a run. The three panels share one axis of episodes.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 cliff = make_env("CliffWalking-v1")
 run = train(cliff, Config(n_training_episodes=2_000), progress=False)
 falls = run.episode_returns <= -100  # without a fall an episode pays at least 99 x -1 = -99
@@ -198,8 +195,7 @@ plt.show()
 # Set epsilon to 0 throughout: no random move ever. On the cliff this greedy learner still
 # finds the best path.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 greedy = Config(n_training_episodes=50, max_epsilon=0, min_epsilon=0)
 result = train(cliff, greedy, progress=False)
 print("lengths of the first 8 episodes:", result.episode_lengths[:8])
@@ -229,8 +225,7 @@ print("greedy evaluation after 50 episodes:", evaluate_agent(cliff, greedy.max_s
 # that do not fall lie between -1 and about -10.7. The cell trains the greedy learner from many
 # starting values, 50 episodes each.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 Q_star, _ = value_iteration(cliff, 0.95)
 model = transition_table(cliff)
 safe = (model.reward[:37, :, 0] == -1)  # the moves that do not fall, from the 37 cells one stands on
@@ -264,8 +259,7 @@ plt.show()
 # -100. So the agent keeps going up, then pushes the top wall until the cap. It changes only 4
 # cells of its table.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 stuck = train(cliff, greedy.replace(initial_value=-100.0), progress=False).Qtable
 print("cells that changed:", [tuple(int(i) for i in cell) for cell in np.argwhere(stuck != -100)])
 
@@ -283,8 +277,7 @@ print("cells that changed:", [tuple(int(i) for i in cell) for cell in np.argwher
 #
 # </details>
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 world = WORLDS["FrozenLake, not slippery"]
 lake = make_env(world.env_id, **world.env_kwargs)
 greedy_lake = world.config.replace(n_training_episodes=200, max_epsilon=0.0, min_epsilon=0.0)
@@ -320,8 +313,7 @@ plt.title("FrozenLake 4 x 4: start top left, goal bottom right")
 plt.axis("off")
 plt.show()
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 result = train(lake, greedy_lake.replace(initial_value=1.0), progress=False)
 print(f"greedy, start 1.0:      goal in {int((result.episode_returns > 0).sum())} of 200 episodes, "
       f"greedy policy reaches it with probability {greedy_return(lake, result.Qtable, 100)}")

@@ -69,8 +69,7 @@ from qlearn_helpers.course.prediction import (
 # 13 rewards of -1, at $\gamma = 0.95$ and at $\gamma = 1$ (no discount). Then a route that
 # first falls once, and walks the best route after that.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 route = [-1.0] * 13
 print("weights 0.95^k:", np.round(0.95 ** np.arange(13), 4))
 
@@ -115,8 +114,7 @@ plt.show()
 # from here on. In the start state the walker goes up with probability
 # $1 - 0.1 + 0.1/4 = 0.925$.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 cliff = make_env("CliffWalking-v1")
 walker = cliff_walker(epsilon=0.1)
 print("policy shape:", walker.shape, "  policy[36] =", walker[36], "  rows sum to 1:",
@@ -164,8 +162,7 @@ print("policy shape:", walker.shape, "  policy[36] =", walker[36], "  rows sum t
 # The package's `policy_evaluation` does this with $\theta = 10^{-10}$. The cell evaluates the
 # walker at $\gamma = 1$. It also checks the equation at the start, 36.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 V_walker = policy_evaluation(cliff, walker, discount_factor=1.0)
 Q_walker = bellman_q(transition_table(cliff), V_walker, 1.0)
 print(f"V(36) = {V_walker[36]:.3f}")
@@ -180,8 +177,7 @@ print(f"the best policy at gamma 1: V*(36) = {Q_star[36].max():.0f}")
 # random moves cost. *Right*, into the cliff, is worth -122.27: -100, then the start again. The
 # best policy gets -13. The sweeps get there step by step.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 sweeps = evaluation_sweeps(cliff, walker, 1.0, 100)
 print("V_k(36) after sweeps 1, 2, 5, 10, 20, 50:", [round(float(sweeps[k, 36]), 2) for k in (1, 2, 5, 10, 20, 50)])
 settled = int(np.argmax(np.abs(np.diff(sweeps, axis=0)).max(axis=1) < 1e-10)) + 1
@@ -204,8 +200,7 @@ plt.show()
 # wall forever and pays -1 a step. Policy evaluation then never settles, and says so. At
 # $\gamma = 0.95$ the same policy is worth exactly -20 everywhere on its way.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 always_up = soft_policy(np.zeros(48, dtype=int), 4, epsilon=0.0)
 try:
     policy_evaluation(cliff, always_up, 1.0, max_iterations=10_000)
@@ -262,8 +257,7 @@ plt.show()
 # Both learners see exactly the same episodes here. They draw one action per step from the
 # same seeded `rng`, as `rng.choice(4, p=policy[state])` does. Here is one of those episodes.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 rng = np.random.default_rng(7)
 state, _ = cliff.reset(seed=0)
 path, total = [state], 0
@@ -286,8 +280,7 @@ plt.show()
 # Episodes differ. Most return between -17 and -25, and a few fall and pay -100 more. Monte
 # Carlo averages exactly such returns.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 rng = np.random.default_rng(0)
 start_returns = []
 for episode in range(1000):
@@ -316,8 +309,7 @@ plt.show()
 # We let each learner see 1,000 episodes, from 10 seeds. After every episode we measure its
 # error: the root mean square of $V - V^\pi$ over the 17 cells of the walker's route.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 route_cells = [36, 24, 12, *range(12), 23, 35]
 settings = dict(discount_factor=1.0, max_steps=1000)
 curves = {
@@ -347,8 +339,7 @@ plt.show()
 # - From a zero table at $\gamma = 1$, TD passes each -1 back only one cell per visit. MC sees
 #   the whole return at once. After one episode the difference is stark.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 first = {name: method(make_env("CliffWalking-v1"), walker, 1, rng=np.random.default_rng(0), **extra)
          for name, method, extra in [("Monte Carlo", mc_prediction, settings),
                                      ("TD(0), α = 0.1", td0_prediction, dict(learning_rate=0.1, **settings))]}
@@ -371,8 +362,7 @@ plt.show()
 # $\gamma = 0.95$, cut at 99 steps. Its true values are -20. MC only sees returns cut short by the
 # cap. TD bootstraps at the cut, so its estimate is not biased by it.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 up_cells = [36, 24, 12, 0]
 td_up, mc_up = [], []
 td0_prediction(make_env("CliffWalking-v1"), always_up, 200, 0.1, 0.95, np.random.default_rng(0), 99,

@@ -102,8 +102,7 @@ from qlearn_helpers.course.plots import (
 # - The TD error is $\delta = -1.475 - (-2) = 0.525$.
 # - The new value is $Q(36, \text{up}) = -2 + 0.7 \times 0.525 = -1.6325$.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 Qtable = initialize_q_table(48, 4)
 Qtable[36, 0] = -2.0
 Qtable[24] = [-1.0, -2.0, -0.5, -3.0]
@@ -130,8 +129,7 @@ plt.show()
 # [`terminated`](glossary.ipynb#terminated), and there is no future. We put nonsense into the
 # goal's row; the target must not read it.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 Qtable[47] = 5.0  # nonsense values in the goal's row must not leak into the target
 old = Qtable[35, 2]
 td_error = q_learning_update(Qtable, 35, 2, -1, 47, True, 0.7, 0.95)
@@ -142,8 +140,7 @@ print(f"terminated: target {old + td_error:.4f} = the reward alone, TD error {td
 # but the world would go on from $s'$. So the target still bootstraps, and the loop passes only
 # `terminated` to the update. Here a one-step time limit cuts the first move, *up*:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 short = TimeLimit(make_env("CliffWalking-v1"), max_episode_steps=1)
 state, _ = short.reset(seed=0)
 new_state, reward, terminated, truncated, _ = short.step(0)
@@ -186,8 +183,7 @@ plt.show()
 # - An untried action keeps its 0, which looks better than any tried one (chapter 3's
 #   optimistic start).
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 print("first 5 episode lengths:", result.episode_lengths[:5])
 print("first 5 episode rewards:", result.episode_returns[:5])
 print("last 5 episode rewards: ", result.episode_returns[-5:])
@@ -207,8 +203,7 @@ plt.show()
 # Below is the start's row after every tenth episode, against the exact values
 # $Q^*(36, \cdot)$. The next section computes those.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 Q_star, V_star = value_iteration(env, config.discount_factor)
 episodes = list(every_10)
 start_row = np.array([tables[n][36] for n in episodes])
@@ -247,8 +242,7 @@ plt.show()
 #
 # Training is repeatable: the same [seed](glossary.ipynb#seed) gives the same table.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 again = train(env, config, progress=False)
 print("same seed, same table:", np.array_equal(result.Qtable, again.Qtable))
 
@@ -284,8 +278,7 @@ print("same seed, same table:", np.array_equal(result.Qtable, again.Qtable))
 # CliffWalking, FrozenLake and Taxi publish $p$ as `env.unwrapped.P`. Not every world does:
 # Gymnasium's Blackjack has none.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 for env_id in ("CliffWalking-v1", "FrozenLake-v1", "Blackjack-v1"):
     print(f"{env_id:16} has a model env.unwrapped.P: {hasattr(gym.make(env_id).unwrapped, 'P')}")
 
@@ -293,8 +286,7 @@ for env_id in ("CliffWalking-v1", "FrozenLake-v1", "Blackjack-v1"):
 # One sweep of value iteration applies the equation once to every cell. Start from $V = 0$:
 # after $k$ sweeps, the cells within $k$ steps of the goal are exact.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 model = transition_table(env)
 stand = cell_roles(model) == "stand"
 V, errors = np.zeros(model.n_states), {}
@@ -319,8 +311,7 @@ plt.show()
 # On this deterministic cliff one sample is the whole sum. So a Q-learning target built from
 # $Q^*$ gives $Q^*$ back:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 print(f"Q*(36, up) = {Q_star[36, 0]:.4f}; one Q-learning target from Q*: "
       f"-1 + 0.95 * max Q*(24) = {-1 + 0.95 * Q_star[24].max():.4f}")
 

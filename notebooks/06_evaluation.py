@@ -62,8 +62,7 @@ result, tables = snapshot_tables(env, config, checkpoints)
 # It returns the mean and standard deviation of their total rewards. The article plays 100.
 # On this deterministic world they are all the same episode, so the spread is 0.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 mean_reward, std_reward = evaluate_agent(env, config.max_steps, config.n_eval_episodes,
                                          result.Qtable, config.eval_seed)
 print(f"mean_reward={mean_reward:.2f} ± {std_reward:.2f}")
@@ -75,8 +74,7 @@ print(f"mean_reward={mean_reward:.2f} ± {std_reward:.2f}")
 #
 # How soon did the table know the way? Play the greedy policy of every saved table once:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 greedy = [evaluate_agent(env, config.max_steps, 1, tables[n], None)[0] for n in checkpoints]
 print("greedy evaluation after", ", ".join(f"{n}: {g:.0f}" for n, g in zip(checkpoints[5:13], greedy[5:13])))
 last_miss = max(n for n, g in zip(checkpoints, greedy) if g != -13)
@@ -105,8 +103,7 @@ plt.show()
 plot_training(result, window=500)
 plt.show()
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 for name, values in [("episode reward", result.episode_returns), ("episode length", result.episode_lengths)]:
     smooth = moving_average(values, 500)
     print(f"{name}: {smooth[0]:.0f} over the first 500 episodes, {smooth[-1]:.0f} over the last 500")
@@ -133,8 +130,7 @@ print(f"epsilon in the last episode: {result.epsilons[-1]:.2f}")
 #
 # </details>
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 low_start = train(env, config.replace(initial_value=-20.0), progress=False).training_error
 slippery = train(make_env("CliffWalkingSlippery-v1"), config.replace(env_id="CliffWalkingSlippery-v1"),
                  progress=False).training_error
@@ -168,8 +164,7 @@ plt.show()
 #
 # What does the greedy policy do after only 30 episodes? Follow its arrows from the start:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 early = train(env, config.replace(n_training_episodes=30), progress=False).Qtable
 path = greedy_path(early, transition_table(env))
 print("greedy path after 30 episodes:", path)
@@ -198,14 +193,12 @@ plt.show()
 # The article's loop, `while not terminated or truncated`, reads as `(not terminated) or
 # truncated`. Once an episode was truncated, it never stopped:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 terminated, truncated = False, True
 print("not terminated or truncated   ->", not terminated or truncated, " (keeps going)")
 print("not (terminated or truncated) ->", not (terminated or truncated), "(stops)")
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 render_env = make_env("CliffWalking-v1", render_mode="rgb_array")
 for name, table in [("after 30 episodes", early), ("after 2,000 episodes", result.Qtable)]:
     recording = greedy_frames(render_env, table, config.max_steps, seed=config.seed)
@@ -259,8 +252,7 @@ print(published.sync)
 # `load_agent` reads it back and plays its card's seeds again. A table that changed on the way
 # is refused.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 agent = load_agent(published.folder)
 print("same table:", np.array_equal(agent.Qtable, result.Qtable))
 print("mean reward again:", agent.evaluation["mean"], "| same as its card:", agent.same_evaluation)

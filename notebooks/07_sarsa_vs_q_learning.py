@@ -110,8 +110,7 @@ from qlearn_helpers.course.plots import (
 # is far above the longest episode. `train_many` runs 200 independent agents at once, a few
 # seconds per method.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 print(BOOK_CLIFF)
 results = compare_algorithms("CliffWalking-v1", BOOK_CLIFF, n_runs=200, seed=0)
 print("longest episode of any run:", max(int(r.episode_lengths.max()) for r in results.values()), "steps")
@@ -139,8 +138,7 @@ plot_learning_curves(ax, {alg: r.episode_returns for alg, r in results.items()},
 ax.set_title("CliffWalking, epsilon = 0.1, alpha = 0.5: reward collected while learning")
 plt.show()
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 for alg, r in results.items():
     print(f"{alg:15} mean reward per episode, episodes 100-500: "
           f"{r.episode_returns[:, 100:].mean():6.1f}")
@@ -155,8 +153,7 @@ for alg, r in results.items():
 # ten? A *walker* follows a fixed path, acting at random with probability 0.1. Chapter 4's
 # Bellman expectation equation gives its exact values, in about a hundred sweeps:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 env = make_env()
 model = transition_table(env)
 UP, RIGHT, DOWN = 0, 1, 2
@@ -207,8 +204,7 @@ plt.show()
 # Each run has its own greedy path. We count them. A path that comes back to a state goes round
 # forever: that run *loops*.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 reaching = {}  # per algorithm: (path, share of runs) of every path that reaches the goal, most common first
 for alg, r in results.items():
     reaching[alg] = [(p, share) for p, share in common_greedy_paths(r.Qtables, model, top=None)
@@ -243,8 +239,7 @@ plt.show()
 #
 # </details>
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 for alg, r in results.items():
     greedy = evaluate_many("CliffWalking-v1", r.Qtables, 1, 100)[:, 0]
     scores, counts_of = np.unique(greedy, return_counts=True)
@@ -281,8 +276,7 @@ ax.grid(alpha=0.3)
 ax.legend()
 plt.show()
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 print("alpha          " + "".join(f"{a:7.1f}" for a in alphas))
 for alg, scores in interim.items():
     print(f"{alg:15}" + "".join(f"{v:7.1f}" for v in scores))
@@ -292,8 +286,7 @@ for alg, scores in interim.items():
 #
 # Value iteration (chapter 5) gives the exact $Q^*$, here at the article's $\gamma = 0.95$.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 config = Config()  # the article's values, gamma 0.95
 Q_star, V_star = value_iteration(env, config.discount_factor)
 print(f"V*(start) = {V_star[36]:.4f}, the discounted value of 13 steps at -1")
@@ -312,8 +305,7 @@ print(f"V*(start) = {V_star[36]:.4f}, the discounted value of 13 steps at -1")
 # Our epsilon stays above 0.05, so every pair keeps being tried. But $\alpha$ stays at 0.7. We
 # train one run per world for 1,600 episodes of up to 200 steps, and compare it with $Q^*$.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 checkpoints = [25, 50, 100, 200, 400, 800, 1600]
 errors_of = {}  # per world: the largest error of the best actions' values at each checkpoint
 for env_id in ("CliffWalking-v1", "CliffWalkingSlippery-v1"):

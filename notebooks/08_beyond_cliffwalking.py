@@ -76,8 +76,7 @@ plt.show()
 # Each world has hand-tuned hyperparameters in `WORLDS`, which chapter 9 reads too. The
 # slippery worlds take a smaller step size, so that one slip does not undo many steps.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 worlds = {name: WORLDS[name] for name in
           ("CliffWalking, slippery", "FrozenLake, not slippery", "FrozenLake, slippery", "Taxi")}
 for name, world in worlds.items():
@@ -95,8 +94,7 @@ for name, world in worlds.items():
 #
 # </details>
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 lake = worlds["FrozenLake, not slippery"]
 for decay in (lake.config.decay_rate, 0.005):
     runs = train_many(lake.env_id, lake.config.replace(decay_rate=decay), n_runs=10, seed=0,
@@ -124,8 +122,7 @@ for decay in (lake.config.decay_rate, 0.005):
 # - **The best possible** (`best_return`): the most *any* policy can collect. One that watches
 #   the clock may beat $Q^*$'s; chapter 11 grades by it.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 print(f"student_t_95(9) = {student_t_95(9):.3f}")
 rows = []
 for name, world in worlds.items():
@@ -195,8 +192,7 @@ plt.show()
 # %% [markdown]
 # And cell by cell:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 for name, summary, exact, best, threshold, result, per_run in rows[:3]:
     world = worlds[name]
     env = make_env(world.env_id, **world.env_kwargs)
@@ -241,8 +237,7 @@ plot_sweep(axes[1], training_score, alphas, epsilons, "what was earned: last 100
            "mean training reward per episode")
 plt.show()
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 print("pairs whose greedy policy scores -13 in every run:", int((greedy_score == -13).sum()), "of",
       greedy_score.size)
 print("alpha 0.1, mean greedy reward for each epsilon:",

@@ -68,8 +68,7 @@ explorer.widget()
 # **Predict:** on CliffWalking, does it find the goal from $Q_0 = 0$? From $Q_0 = -100$? And
 # on the not-slippery lake, where the only reward is 1 at the goal, from 0 or from 1?
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 greedy = dict(max_epsilon=0.0, min_epsilon=0.0, decay_rate=0.0)
 starts = [0.0, -5.0, -10.0, -15.0, -19.0, -19.9, -20.0, -20.5, -30.0, -50.0, -100.0]
 cliff_scores = []
@@ -117,8 +116,7 @@ plt.show()
 # **Predict:** which collects more reward while learning, `q_learning` or `sarsa`? Which has
 # the shorter greedy path?
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 fixed = WORLDS["CliffWalking"].config.replace(max_epsilon=0.1, decay_rate=0.0)
 pictures = {}
 for algorithm in ("q_learning", "sarsa"):
@@ -149,8 +147,7 @@ display(Image(data=pictures["sarsa"]))
 # **Predict:** the lake pays 1 at the goal and nothing else. Will the greedy evaluation stay
 # at 1?
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 settings = Settings("FrozenLake, not slippery", config=WORLDS["FrozenLake, not slippery"].config.replace(
     discount_factor=1.0))
 result, summary = retrain(settings)
@@ -174,8 +171,7 @@ display(Image(data=draw(settings, result)))
 # **Predict:** with a fast decay, epsilon reaches its floor within a hundred episodes. Will the
 # runs still find the goal?
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 lake = WORLDS["FrozenLake, not slippery"].config
 for decay in (0.05, 0.01, 0.0005):
     settings = Settings("FrozenLake, not slippery", config=lake.replace(decay_rate=decay))

@@ -72,8 +72,7 @@ from qlearn_helpers.course.plots import (
 # set alone, as Q-learning does. The **double estimate** picks the best action in the first
 # set, then reads its value in the second.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 rng = np.random.default_rng(0)
 trials, actions, true_value = 20_000, 10, -0.1
 sizes, errors = [1, 10, 100, 1_000, 10_000], {"the max": [], "the double estimate": []}
@@ -145,8 +144,7 @@ plt.show()
 # still goes left 5 % of the time: half of its random moves in A. The exact values, by
 # [value iteration](glossary.ipynb#value-iteration) on the mean rewards, with $\gamma = 1$:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 env = make_env("MaximizationBias-v0")
 Q_star, _ = value_iteration(env, 1.0)
 print(f"Q*(A, left) = {Q_star[0, 0]:.2f}, Q*(A, right) = {Q_star[0, 1]:.2f}, "
@@ -229,8 +227,7 @@ ax.grid(alpha=0.3)
 ax.legend()
 plt.show()
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 print("share of runs going left from A, ties broken at random")
 for alg, result in book.items():
     share = left_share(result)
@@ -265,8 +262,7 @@ plot_learning_curves(ax, {labels[alg]: r.episode_returns for alg, r in cliff.ite
 ax.set_title("CliffWalking, epsilon = 0.1, alpha = 0.5: reward collected while learning")
 plt.show()
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 cliff_model = transition_table(make_env("CliffWalking-v1"))
 Q_cliff, _ = value_iteration(make_env("CliffWalking-v1"), 1.0)
 edge = np.arange(25, 35)  # row 2, columns 1-10: the cells just above the cliff, where "down" falls
@@ -381,8 +377,7 @@ ax.grid(alpha=0.3)
 ax.legend(fontsize=8)
 plt.show()
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 print("share of runs going left from A, ties to the lowest action")
 for alg, result in lowest.items():
     share = left_share(result)
@@ -434,14 +429,12 @@ ax.grid(alpha=0.3)
 ax.legend(fontsize=8)
 plt.show()
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 print("episodes trained  " + "".join(f"{n:>8}" for n in checkpoints))
 for alg, values in estimates.items():
     print(f"{labels[alg]:17} " + "".join(f"{v:8.3f}" for v in values))
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 at_random = b_estimates(BOOK_MAX_BIAS.replace(n_training_episodes=1_000, max_epsilon=1.0,
                                               min_epsilon=1.0))
 for alg, value in at_random.items():
@@ -456,8 +449,7 @@ for alg, value in at_random.items():
 #
 # </details>
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 report(compare_algorithms("CliffWalking-v1", BOOK_CLIFF.replace(max_epsilon=1.0, decay_rate=0.01),
                           n_runs=100, algorithms=("q_learning", "double_q_learning"), seed=0))
 

@@ -72,8 +72,7 @@ taxi = make_env(TAXI.env_id, **TAXI.env_kwargs)
 #
 # Both stop an episode after 200 steps, and every grade counts at most those 200.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 shown = make_env(LAKE.env_id, render_mode="ansi", **LAKE.env_kwargs)
 shown.reset(seed=0)
 print(shown.render().replace("\x1b[41m", "").replace("\x1b[0m", ""))  # S start, F ice, H hole, G goal
@@ -98,8 +97,7 @@ for p, s2, reward, _ in taxi.unwrapped.P[328][1]:
 # discount. Why does the clock matter? With few steps left, a long safe route comes too late.
 # Then a short risky route is the better bet.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 best = {"lake": best_return(lake, 200), "taxi": best_return(taxi, 200)}
 random = {"lake": random_return(lake, 200), "taxi": random_return(taxi, 200)}
 for name in best:
@@ -126,8 +124,7 @@ plt.show()
 #
 # Now give the episode fewer steps. Look at the gap between the best possible and this table.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 allowed = range(1, 201)
 by_steps = {"the best possible, which sees the clock": [best_return(lake, k) for k in allowed],
             "exact optimal table, γ = 0.995": [greedy_return(lake, Q_best_table, k) for k in allowed]}
@@ -159,8 +156,7 @@ plt.show()
 # Here is a Taxi policy on that scale: Config's default settings, trained for 1,000 episodes in
 # the rain.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 defaults = Config(env_id=TAXI.env_id, n_training_episodes=1_000, max_steps=200)
 defaults_grade = grade_recipe("q_learning", defaults)
 G = defaults_grade.greedy_return
@@ -205,8 +201,7 @@ plt.show()
 # grade does not care when a success comes, within 200 steps. Each discount's exact optimal
 # table scores:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 discounts = [0.9, 0.95, 0.99, 0.995, 0.997, 0.999, 1.0]
 aimed, timeouts = {}, {}
 for g in discounts:
@@ -250,8 +245,7 @@ plt.show()
 #
 # A natural first attempt moves chapter 8's settings from the small slippery lake to the big one:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 first_try = WORLDS["FrozenLake, slippery"].config.replace(env_id=LAKE.env_id, max_steps=200)
 first_grade = grade_recipe("q_learning", first_try)
 print(first_grade.report())
@@ -262,8 +256,7 @@ print(first_grade.report())
 #
 # So let epsilon decay five times more slowly, over 20,000 episodes:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 slower = first_try.replace(n_training_episodes=20_000, decay_rate=0.0002, min_epsilon=0.05, seed=6)
 slower_grade = grade_recipe("q_learning", slower)
 print(slower_grade.report())
@@ -303,8 +296,7 @@ plt.show()
 #
 # Dry Taxi cannot tell a tuned recipe from none: Config's defaults for 1,000 episodes solve it.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 dry = make_env(TAXI.env_id)
 dry_best = best_return(dry, 200)
 dry_runs = train_on(transition_table(dry), defaults, RUNS, "q_learning", seed=defaults.seed)

@@ -63,8 +63,7 @@ notebook_start = time.perf_counter()
 # four real numbers: the cart's position and velocity, the pole's angle and angular velocity.
 # Here they are at the end of an episode of random pushes.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 raw = gym.make("CartPole-v1")
 rng = np.random.default_rng(0)
 seen, first_episode = [], None
@@ -89,15 +88,13 @@ plt.show()
 # %% [markdown]
 # There is no list of states to give a row each, and `make_env` says so.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 try:
     make_env("CartPole-v1")
 except QLearnError as err:
     print(err)
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 space, cartpole = raw.observation_space, raw.unwrapped
 print("observation space:", space)
 for name, low, high in zip(("cart position", "cart velocity", "pole angle", "angular velocity"),
@@ -122,8 +119,7 @@ print("reward_threshold:", raw.spec.reward_threshold)
 # agent meets, which are largest early on, when it acts almost at random. Values outside fall
 # into the edge bins. Here are the speeds of the 200 random episodes.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 speeds = np.abs(seen[:, [1, 3]])
 for name, column in zip(("cart velocity", "angular velocity"), speeds.T):
     print(f"{name:17} 99th percentile {np.quantile(column, 0.99):.2f}, largest {column.max():.2f}, "
@@ -142,8 +138,7 @@ plt.show()
 # make every bin coarser near 0, where a balancing agent spends its time. Here is one
 # observation and its cell, with 6 bins for the angle and 3 for the angular velocity.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 binned = make_env("CartPole-v1", bins=(1, 1, 6, 3))
 cell, _ = binned.reset(seed=0)
 print("raw observation:", np.round(binned.unwrapped.state, 4))
@@ -168,8 +163,7 @@ plt.show()
 # 1.96 standard deviations / √100. Two baselines: always pushing left (a table of zeros, whose
 # ties go to action 0), and pushing at random.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 SEEDS = list(range(100))
 
 
@@ -200,8 +194,7 @@ print("reward_threshold:", raw.spec.reward_threshold)
 # epsilon decaying from 1 to 0.01. First, the same number of bins in every dimension. The
 # wrapper counts how often each cell is seen (`visits`).
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 settings = Config(env_id="CartPole-v1", n_training_episodes=1_000, learning_rate=0.1,
                   discount_factor=0.99, max_steps=500, decay_rate=0.005, min_epsilon=0.01, seed=0)
 
@@ -244,8 +237,7 @@ plt.show()
 # Uniform bins spend as many bins on the cart as on the pole. What does the pole need? Keep only
 # the angle, in 6 bins; only the angular velocity, in 3; or both.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 where = {bins: run(bins) for bins in ((1, 1, 6, 1), (1, 1, 1, 3), (1, 1, 6, 3))}
 for bins, (env, result, score, seconds) in where.items():
     print(f"bins {bins}: {env.observation_space.n:2} cells, each seen at least {env.visits.min():,} times; "
@@ -293,8 +285,7 @@ fig, ax = plt.subplots(figsize=(9, 4.5), layout="constrained")
 plot_binned_policy(ax, where[(1, 1, 6, 3)][0], where[(1, 1, 6, 3)][1].Qtable)
 plt.show()
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 table = where[(1, 1, 6, 3)][1].Qtable
 print("greedy push per cell; rows: angular velocity, high to low; columns: angle, left to right")
 for speed_bin in (2, 1, 0):  # the cell number is angle bin * 3 + speed bin
@@ -311,8 +302,7 @@ for speed_bin in (2, 1, 0):  # the cell number is angle bin * 3 + speed bin
 # A score of 500 on all 100 seeds is a statement about one trained table. Its interval has zero
 # width, and says nothing about training luck. So we train two more tables, with other seeds.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 results = {0: where[(1, 1, 6, 3)][2]}
 for seed in (1, 2):
     results[seed] = run((1, 1, 6, 3), settings.replace(seed=seed))[2]
@@ -343,8 +333,7 @@ plt.show()
 # The table has one row per cell, and the cells multiply: $b$ bins in each of $d$ dimensions
 # make $b^d$ rows. Each row must be visited often enough to learn its values.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 worlds = {"CartPole": 4, "Acrobot": 6, "LunarLander": 8, "a 7-joint arm: angle and speed of each": 14}
 for world, d in worlds.items():
     print(f"{d:2} dimensions ({world}): with 6 bins each, {6 ** d:.3g} cells")
@@ -367,8 +356,7 @@ plt.show()
 # function $Q(s, a; \theta)$ of the raw observation. Its parameters $\theta$ are the numbers
 # that training adjusts. It need not have fewer numbers than a table.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 layers = [4, 64, 64, 2]  # CartPole's 4 numbers in, one value per action out, two hidden layers
 parameters = sum((n_in + 1) * n_out for n_in, n_out in zip(layers, layers[1:]))  # weights and biases
 print(f"a network with two hidden layers of 64 units: {parameters:,} parameters")

@@ -47,8 +47,7 @@ for seed in range(1, 6):  # five more sets of cases, drawn from other seeds
 # %% [markdown]
 # Once the check passes, your table fits CliffWalking:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 Qtable = initialize_q_table(48, 4)
 print(Qtable.shape, Qtable.sum())
 
@@ -67,8 +66,7 @@ print(Qtable.shape, Qtable.sum())
 #
 # </details>
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 from qlearn_helpers import q_learning_update
 
 for kind in (int, float):

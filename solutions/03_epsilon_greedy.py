@@ -76,8 +76,7 @@ for seed in range(1, 6):  # five more sets of cases, drawn from other seeds
 # %% [markdown]
 # With both passing: the article's schedule at a few episodes.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 print([round(decay_epsilon(e, 0.05, 1.0, 0.0005), 3) for e in (0, 1000, 5000)])
 
 # %% [markdown]
@@ -97,8 +96,7 @@ print([round(decay_epsilon(e, 0.05, 1.0, 0.0005), 3) for e in (0, 1000, 5000)])
 #
 # </details>
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 from qlearn_helpers import Config, evaluate_agent, make_env, train
 
 cliff = make_env("CliffWalking-v1")

@@ -84,8 +84,7 @@ for seed in range(1, 6):  # five more sets of cases, drawn from other seeds
 # 500 episodes. Along the top row your values come within about 1.3 of the exact ones. The
 # start, where every fall lands, is still further off.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 cliff = make_env("CliffWalking-v1")
 walker = cliff_walker(0.1)
 exact = policy_evaluation(cliff, walker, 1.0)

@@ -109,8 +109,7 @@ check_train(train, Config(env_id=find_env_id("Taxi"), n_training_episodes=300, l
 # %% [markdown]
 # Your table, read at the start state:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 Qtable = train(make_env("CliffWalking-v1"), config, np.random.default_rng(config.seed))
 print("greedy action at the start:", int(np.argmax(Qtable[36])), "(0 = up)")
 

@@ -60,8 +60,7 @@ for seed in range(1, 4):  # three more sets of tables, seeds and worlds
 # %% [markdown]
 # Now judge a freshly trained agent with your function. The best possible mean is -13.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 env = make_env("CliffWalking-v1")
 config = Config(n_training_episodes=1_000)
 Qtable = train(env, config, progress=False).Qtable

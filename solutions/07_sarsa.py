@@ -59,8 +59,7 @@ for seed in range(1, 6):  # five more sets of cases, drawn from other seeds
 # for the cliff (Example 6.6: epsilon fixed at 0.1, step size 0.5, no discount), and read each
 # table's greedy policy:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 env = make_env()
 config = Config(n_training_episodes=500, learning_rate=0.5, discount_factor=1.0,
                 min_epsilon=0.1, max_epsilon=0.1, decay_rate=0.0, max_steps=10_000)

@@ -75,8 +75,7 @@ for seed in range(1, 6):  # five more sets of cases, drawn from other seeds
 # 10, and exploring alone goes left 0.1 × 0.1 = **1 %** of the time, not 5 %. Ties go to the
 # lowest action, left, so both algorithms start out going left.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 env = make_env("MaximizationBias-v0")
 config = Config(env_id="MaximizationBias-v0", n_training_episodes=300, learning_rate=0.1,
                 discount_factor=1.0, min_epsilon=0.1, max_epsilon=0.1, decay_rate=0.0, max_steps=2)

@@ -171,20 +171,24 @@ def test_the_repository_is_named_the_same_everywhere():
 
 
 def checked_cells(nb):
-    """Code cells nbval will compare (its own marker parser: the marker must be a whole line)."""
-    from nbval.plugin import find_comment_markers
+    """Code cells nbval will compare, found by nbval's own tag reader."""
+    from nbval.plugin import find_metadata_tags
 
     return [c for c in nb.cells if c.cell_type == "code"
-            and ("check", True) in find_comment_markers(c.source)]
+            and ("check", True) in find_metadata_tags(c.metadata)]
 
 
 def test_the_outputs_that_matter_are_really_checked_by_nbval():
-    for rel in [r for r in IPYNBS if r.parts[0] != "exercises"]:
+    for rel in IPYNBS:
         nb = nbformat.read(ROOT / rel, as_version=4)
-        inline = [c for c in nb.cells if "NBVAL_CHECK_OUTPUT" in c.source and c not in checked_cells(nb)]
-        assert not inline, f"{rel}: a marker nbval cannot see (it must stand on its own line)"
+        shown = [c for c in nb.cells if "NBVAL" in c.source]
+        assert not shown, f"{rel}: an nbval marker in a cell learners read (use the cell tag)"
+        if rel.parts[0] == "exercises":
+            assert not checked_cells(nb), f"{rel}: a learner's own outputs cannot be compared"
     evaluation = checked_cells(nbformat.read(ROOT / "solutions/06_evaluation.ipynb", as_version=4))
     assert any("mean_reward=-13.0 ± 0.0" in str(c.outputs) for c in evaluation)
+    lessons = [checked_cells(nbformat.read(ROOT / r, as_version=4)) for r in IPYNBS if r.parts[0] == "notebooks"]
+    assert sum(map(len, lessons)) >= 50  # the lessons' numbers are compared, not only run
 
 
 def test_nbval_fails_when_a_checked_output_changes(tmp_path):

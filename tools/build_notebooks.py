@@ -123,6 +123,10 @@ def exercise_from(solution_nb, relative_ipynb):
         if cell.cell_type == "code":
             cell.source = strip_hidden_tests(strip_solutions(cell.source))
             cell.outputs, cell.execution_count = [], None
+            # The learner's outputs are their own: nbval compares only the solutions'.
+            tags = [t for t in cell.metadata.pop("tags", []) if t != "nbval-check-output"]
+            if tags:
+                cell.metadata["tags"] = tags
     return with_header(nb, relative_ipynb)
 
 

@@ -187,8 +187,9 @@ def test_the_outputs_that_matter_are_really_checked_by_nbval():
             assert not checked_cells(nb), f"{rel}: a learner's own outputs cannot be compared"
     evaluation = checked_cells(nbformat.read(ROOT / "solutions/06_evaluation.ipynb", as_version=4))
     assert any("mean_reward=-13.0 ± 0.0" in str(c.outputs) for c in evaluation)
+    # The lessons' numbers are compared, not only run.
     lessons = [nbformat.read(ROOT / r, as_version=4) for r in IPYNBS if r.parts[0] == "notebooks"]
-    assert sum(len(checked_cells(nb)) for nb in lessons) >= 50  # the lessons' numbers are compared, not only run
+    assert sum(len(checked_cells(nb)) for nb in lessons) >= 50
 
 
 def test_nbval_fails_when_a_checked_output_changes(tmp_path):

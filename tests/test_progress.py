@@ -4,6 +4,7 @@ import json
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from qlearn_helpers import QLearnError
@@ -75,3 +76,15 @@ def test_the_exercises_table_names_what_the_solutions_checks_print():
                           for line in out.get("text", []))
         passed = list(dict.fromkeys(re.findall(r"✓ (\w+) is correct", printed)))
         assert tuple(passed) == names, exercise
+
+
+def test_a_check_that_passes_records_it_and_one_that_fails_does_not(where):
+    from qlearn_helpers.grading import ExerciseError, check_decay_epsilon, check_initialize_q_table
+
+    def my_table(state_space, action_space):  # the learner's own, not the package's
+        return np.zeros((state_space, action_space))
+
+    check_initialize_q_table(my_table)
+    with pytest.raises(ExerciseError):
+        check_decay_epsilon(lambda episode, min_epsilon, max_epsilon, decay_rate: max_epsilon)
+    assert set(json.loads(where.read_text())["passed"]) == {"initialize_q_table"}

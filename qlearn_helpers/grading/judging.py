@@ -9,6 +9,7 @@ import numpy as np
 
 from .mistakes import CRASHES
 from .probes import Stop, run_limited
+from .progress import record_pass
 
 TIME_LIMIT = 3.0
 """Seconds a learner's function may run before the checker stops it (every case takes far less)."""
@@ -23,7 +24,9 @@ class ExerciseError(AssertionError):
 
 
 def passed(name: str, detail: str = "") -> None:
+    """Say that name passed its check, and record it in the learner's progress."""
     print(f"✓ {name} is correct{': ' + detail if detail else ''}")
+    record_pass(name)
 
 
 class Crash(str):

@@ -2,7 +2,8 @@
 
 Each lesson and solution is opened in a real JupyterLab, run with "Restart Kernel and
 Run All Cells" through the menus, saved, and checked: no cell errors, every plot shows
-as an image, every widget as a widget (not as its text repr). The explorer's alpha
+as an image, every widget as a widget (not as its text repr). Exercises 2-4's solutions are
+run and the progress page must then show their checks passed. The explorer's alpha
 slider is moved step by step and each step must show a new picture; the round trip of
 each (key press to new picture painted) is recorded, as a figure and not as a timed
 assertion, in test-artifacts/explorer_round_trip.json. Screenshots go to test-artifacts/.
@@ -68,6 +69,7 @@ def lab(tmp_path_factory):
     env = {**os.environ, "JUPYTER_CONFIG_DIR": str(home / "config"),
            "JUPYTER_RUNTIME_DIR": str(home / "runtime"), "WANDB_MODE": "offline"}
     env.pop("MPLBACKEND", None)  # the kernel draws inline, as for a learner
+    env.pop("QLEARN_PROGRESS", None)  # progress goes where a learner's does: the course folder
     server = subprocess.Popen(
         [sys.executable, "-m", "jupyterlab", "--no-browser", "--allow-root", "--ip=127.0.0.1",
          f"--port={port}", f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={root}",
@@ -269,3 +271,24 @@ def test_moving_the_explorers_slider_redraws_its_figure(page, lab):
     picture.scroll_into_view_if_needed()
     SCREENSHOTS.mkdir(parents=True, exist_ok=True)
     page.screenshot(path=SCREENSHOTS / "explorer_after_slider.png")
+
+
+@pytest.mark.timeout(900)
+def test_the_progress_page_shows_the_exercises_that_passed(page, lab):
+    """Run the solutions of exercises 2-4 in Lab, then the progress page: it shows them passed."""
+    (lab["root"] / "qlearn_progress.json").unlink(missing_ok=True)  # a learner who starts today
+    for name in ("02_q_table", "03_epsilon_greedy", "04_values"):
+        open_and_run_all(page, lab, Path(f"solutions/{name}.ipynb"))
+    assert (lab["root"] / "qlearn_progress.json").exists(), "kept in the course folder"
+    open_and_run_all(page, lab, Path("notebooks/progress.ipynb"))
+    table = page.locator(".jp-NotebookPanel:not(.lm-mod-hidden) .jp-OutputArea-output table").first
+    shown = " ".join(table.inner_text().split())
+    for passed in ("1 of 1 checks passed: ✓ initialize_q_table",
+                   "2 of 2 checks passed: ✓ epsilon_greedy, ✓ decay_epsilon",
+                   "1 of 1 checks passed: ✓ td0_prediction"):
+        assert passed in shown, shown
+    assert "exercise 05_training 0 of 2 checks passed" in shown, shown
+    assert "capstone, Taxi not graded yet" in shown, shown
+    table.scroll_into_view_if_needed()
+    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=SCREENSHOTS / "progress_after_exercises_2_to_4.png")

@@ -37,7 +37,7 @@ def test_passes_chapters_and_the_capstone_are_recorded_and_shown(where):
     shown = progress.show_progress(read="03_epsilon_greedy")
     text, page = repr(shown), shown._repr_html_()
     assert "exercise 02_q_table" in text and "1 of 1 checks passed: ✓ initialize_q_table" in text
-    assert "1 of 2 checks passed: ✓ epsilon_greedy, ✗ decay_epsilon" in text
+    assert "1 of 2 checks passed: ✓ epsilon_greedy, · decay_epsilon" in text
     assert "97.1 % of the best possible, passed" in text and "FrozenLake8x8" in text
     assert "✓ 03" in text and "<table>" in page and "✓ initialize_q_table" in page
     assert set(json.loads(where.read_text())) == {"read", "passed", "capstone"}

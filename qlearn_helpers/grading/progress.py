@@ -95,7 +95,7 @@ class Progress:
                  + " ".join(("✓ " if c in read else "· ") + c[:2] for c in self.chapters))]
         for exercise, names in EXERCISES.items():
             done = [n for n in names if n in passed]
-            marks = ", ".join(("✓ " if n in passed else "✗ ") + n for n in names)
+            marks = ", ".join(("✓ " if n in passed else "· ") + n for n in names)  # · not yet
             rows.append((f"exercise {exercise}", f"{len(done)} of {len(names)} checks passed: {marks}"))
         for world in CAPSTONE_WORLDS:
             grade = capstone.get(world)

@@ -96,7 +96,7 @@ def test_the_install_line_gives_a_course_that_runs_in_a_fresh_venv(tmp_path):
 
     smoke = ("import qlearn_helpers, pygame\n"
              "from qlearn_helpers import make_env\n"
-             "from qlearn_helpers.sweeps import sweep_config\n"
+             "from qlearn_helpers.command.sweeps import sweep_config\n"
              "assert 'qlearn_helpers' in sweep_config()\n"
              "assert qlearn_helpers.__file__.startswith(sys.prefix), qlearn_helpers.__file__\n"
              "env = make_env('CliffWalking-v1', render_mode='rgb_array'); env.reset(seed=0)\n"

@@ -25,6 +25,18 @@ def _environment_restored():
     os.environ.update(saved)
 
 
+@pytest.fixture(autouse=True)
+def _signal_handlers_restored():
+    """The command ignores late signals once it is done (Signals(restore=False)): run in-process,
+    that must not leak into the next test on the same worker."""
+    import signal
+
+    saved = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+    yield
+    for signum, handler in saved.items():
+        signal.signal(signum, handler)
+
+
 @pytest.fixture
 def cliff():
     from qlearn_helpers import make_env

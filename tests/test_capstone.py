@@ -444,7 +444,9 @@ def test_below_the_pass_mark_raises_with_the_report_and_hints_from_the_run_that_
     median = sorted(grade.runs)[RUNS // 2]
     assert grade.hinted_run == grade.runs.index(median)  # the run that failed is the median one
     # Its own numbers: the graded table is that run's, and so is the time-out share the hint quotes.
-    assert grade.share == median and grade.greedy_return == greedy_return(taxi, grade.Qtable, 200)
+    # (computed in the grading process: equal to the last bit or two of a float)
+    assert grade.share == median
+    assert grade.greedy_return == pytest.approx(greedy_return(taxi, grade.Qtable, 200), rel=1e-12, abs=0)
     timeouts = pct(timeout_share(taxi, grade.Qtable, 200))
     assert f"runs out the clock in {timeouts} of episodes" in " ".join(grade.hints)
 

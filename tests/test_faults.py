@@ -431,8 +431,8 @@ def test_a_stop_while_wandb_logs_keeps_every_file(home, tmp_path):
     signum = signal.SIGINT
     out = tmp_path / "runs"
     proc = start_cli(*TINY, "--wandb", "offline", "--out", str(out), env=cli_env(home))
-    folder = when_written(out, "greedy_path.gif", proc)
-    stop(proc, signum, after=0.3)
+    folder = when_written(out, "wandb", proc)  # W&B has started its run: everything else is written
+    stop(proc, signum, after=0.05)
     status, _, stderr = finish(proc, timeout=60)  # W&B must not hold the process up
     if status == 0:
         pytest.fail("W&B finished before the signal came; the test needs a longer W&B step")

@@ -41,9 +41,9 @@ notebooks: $(STAMP)  ## rebuild .ipynb twins with outputs, exercises and the REA
 	$(PY) tools/build_notebooks.py
 
 screenshots: $(STAMP)  ## run the browser tests and keep their screenshots for the README
-	$(PY) -m pytest tests/test_browser.py
+	$(PY) -m pytest tests/test_browser.py tests/test_site.py
 	mkdir -p docs/screenshots
-	cp test-artifacts/screenshots/notebooks__06_evaluation.png test-artifacts/screenshots/notebooks__07_sarsa_vs_q_learning.png test-artifacts/screenshots/explorer_after_slider.png test-artifacts/screenshots/solutions__05_training.png docs/screenshots/
+	cd test-artifacts/screenshots && cp notebooks__06_evaluation.png notebooks__07_sarsa_vs_q_learning.png explorer_after_slider.png solutions__05_training.png progress_after_exercises_2_to_4.png site_phone_index.png site_phone_menu.png site_phone_table.png site_phone_chapter.png site_desktop_index.png site_desktop_chapter.png ../../docs/screenshots/
 
 nbgrader: $(STAMP)  ## an nbgrader course directory from solutions/ (build/nbgrader; docs/instructors.md)
 	$(PY) tools/nbgrader_course.py --out $(or $(COURSE),build/nbgrader)

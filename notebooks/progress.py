@@ -19,14 +19,14 @@ if "google.colab" in sys.modules:
 #
 # Every checker that passes writes it down, and so does the last cell of each chapter. The file
 # stays on your machine: `qlearn_progress.json` in the course folder (in Colab, in `/content`,
-# which a new Colab session starts without). Nothing goes online.
+# which a new Colab session starts without). Nothing goes online. `progress_file()` gives its
+# exact place.
 #
 # Run the cell below to see where you are.
 
 # %%
-from qlearn_helpers.grading.progress import progress_file, reset_progress, show_progress
+from qlearn_helpers.grading.progress import reset_progress, show_progress
 
-print("kept in", progress_file())
 show_progress()
 
 # %% [markdown]

@@ -112,7 +112,7 @@ class Progress:
                         f"<td style='text-align:left'>{html.escape(how)}</td></tr>"
                         for what, how in self.rows())
         return (f"<table><caption style='text-align:left'><b>Your progress</b> "
-                f"(kept in {html.escape(str(progress_file()))})</caption>{cells}</table>")
+                f"(on this machine only; progress_file() says where)</caption>{cells}</table>")
 
 
 def show_progress(read: str | None = None) -> Progress:

@@ -54,11 +54,16 @@ SLOW_FILES = {
     "test_faults.py": "slow",  # real processes, signals and W&B timeouts
     "test_notebooks.py": "notebooks",  # runs notebooks and exercises as shipped
     "test_wandb_runs.py": "slow",  # real W&B runs read back with W&B's own reader
+    "test_site_tools.py": "slow",  # builds the site's sources and probes the tool's folders
 }
 """Test files that take minutes, by marker: `make unit` leaves them all out, `make quick` the browser and
 slow ones, `make test` runs everything."""
 SLOW_TESTS = {
     "test_the_colab_install_keeps_colabs_pygame",  # pip's resolver against the index
+    "test_a_budgeted_training_is_exactly_the_training_of_the_episodes_that_fitted",  # trains to a budget
+    "test_a_big_q_table_is_a_file_and_its_table_shows_the_first_rows",
+    "test_choosing_a_world_loads_its_tuned_config_and_retrains_once",
+    "test_same_seed_same_table_and_curves_other_seed_differs",
     # Each of these takes a second or more; `make unit` leaves them to `make quick` and `make test`.
     "test_each_catalogued_mistake_is_told_apart_from_the_others_on_many_case_sets",
     "test_statistics_agree_with_train", "test_slippery_lake_statistics_agree_between_the_two_paths_and_train",

@@ -39,6 +39,7 @@ POINTS = {
     "check_evaluate_agent": 2,
     "check_sarsa_update": 2,
     "check_double_q_learning_update": 2,
+    "check_frozen_lake": 3,
     "check_capstone": 2,
 }
 """Points of each checker's cell: the update rules and the loops weigh more than a one-liner; the

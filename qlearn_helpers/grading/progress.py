@@ -27,6 +27,7 @@ EXERCISES = {
     "05_training": ("q_learning_update", "train"),
     "06_evaluation": ("evaluate_agent",),
     "07_sarsa": ("sarsa_update",),
+    "08_frozen_lake": ("calm_lake", "slippery_lake"),
     "10_double_q_learning": ("double_q_learning_update",),
 }
 """Exercise -> the names its checks print when they pass ("✓ train is correct"), in order."""

@@ -1,0 +1,235 @@
+# %% [markdown]
+# [![Open In Colab](https://colab.research.google.com/assets/colab-badge.svg)](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/solutions/08_frozen_lake.ipynb)
+
+# %%
+# Set-up. In Google Colab this installs the course's helpers; Colab's own gymnasium, pygame and
+# ipywidgets 7 stay as they are (no restart needed). Elsewhere it does nothing.
+import sys
+
+if "google.colab" in sys.modules:
+    import subprocess
+
+    print("Installing the course's helpers (qlearn-course) from GitHub...", end=" ", flush=True)
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet",
+                    "qlearn-course @ git+https://github.com/qlearn-course/qlearn-course@main"], check=True)
+    print("done.")
+
+# %% [markdown]
+# # Exercise 8 — Your whole agent on FrozenLake
+#
+# So far each exercise asked for one piece. Here you put all of them together, on a new world.
+# No package function trains or evaluates for you: only your own code runs.
+#
+# The world is the 4 × 4 FrozenLake. The agent starts at the top left and must reach the goal
+# at the bottom right. Four holes end the episode. The goal pays 1; every other step pays 0.
+#
+# You solve it twice. First the calm lake (`is_slippery=False`): a move goes where you send it.
+# Then the slippery lake: a move goes its way only a third of the time. Otherwise it slips to
+# one side.
+
+# %%
+import math
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from qlearn_helpers import Config, make_env
+from qlearn_helpers.course.oracle import best_return, greedy_return
+from qlearn_helpers.course.plots import plot_q_table, plot_worlds
+from qlearn_helpers.grading import check_frozen_lake
+from qlearn_helpers.grading.progress import show_progress
+
+# %%
+# Figure: The 4 by 4 frozen lake as Gymnasium draws it: the start at the top left, the present (the goal) at the bottom right, and four holes in the ice.
+plot_worlds({"FrozenLake-v1, 4 x 4": make_env("FrozenLake-v1", render_mode="rgb_array")})
+plt.show()
+
+# %% [markdown]
+# ## 8a. Your six functions
+#
+# Paste your functions from exercises 2, 3, 5 and 6 into the cell below, or write them again.
+# Keep their names and arguments:
+#
+# - `initialize_q_table(state_space, action_space)`;
+# - `epsilon_greedy(Qtable, state, epsilon, rng)` and
+#   `decay_epsilon(episode, min_epsilon, max_epsilon, decay_rate)`;
+# - `q_learning_update(Qtable, state, action, reward, new_state, terminated, learning_rate, discount_factor)`;
+# - `train(env, config, rng)`, which returns the Q-table;
+# - `evaluate_agent(env, max_steps, n_eval_episodes, Qtable, seed)`, which returns `(mean, std)`.
+#
+# Your `train` must call your own `initialize_q_table`, `epsilon_greedy`, `decay_epsilon` and
+# `q_learning_update`. Nothing is checked yet: the checks below use all six.
+
+# %%
+def initialize_q_table(state_space, action_space):
+    """A table of zeros: state_space rows, action_space columns."""
+    ### BEGIN SOLUTION
+    return np.zeros((state_space, action_space))
+    ### END SOLUTION
+
+
+def epsilon_greedy(Qtable, state, epsilon, rng):
+    """A random action with probability epsilon, else the best action of Qtable[state]."""
+    ### BEGIN SOLUTION
+    if rng.random() < epsilon:
+        return int(rng.integers(Qtable.shape[1]))
+    return int(np.argmax(Qtable[state]))
+    ### END SOLUTION
+
+
+def decay_epsilon(episode, min_epsilon, max_epsilon, decay_rate):
+    """Epsilon for this episode, decaying exponentially from max_epsilon to min_epsilon."""
+    ### BEGIN SOLUTION
+    return min_epsilon + (max_epsilon - min_epsilon) * math.exp(-decay_rate * episode)
+    ### END SOLUTION
+
+
+def q_learning_update(Qtable, state, action, reward, new_state, terminated,
+                      learning_rate, discount_factor):
+    """Move Q[state, action] towards the Q-learning target; return the TD error."""
+    ### BEGIN SOLUTION
+    future = 0.0 if terminated else np.max(Qtable[new_state])
+    td_error = reward + discount_factor * future - Qtable[state, action]
+    Qtable[state, action] += learning_rate * td_error
+    return td_error
+    ### END SOLUTION
+
+
+def train(env, config, rng):
+    """Q-learning on env for config.n_training_episodes episodes; returns the Q-table."""
+    Qtable = initialize_q_table(env.observation_space.n, env.action_space.n)
+    ### BEGIN SOLUTION
+    for episode in range(config.n_training_episodes):
+        epsilon = decay_epsilon(episode, config.min_epsilon, config.max_epsilon, config.decay_rate)
+        state, info = env.reset(seed=config.seed if episode == 0 else None)
+        for step in range(config.max_steps):
+            action = epsilon_greedy(Qtable, state, epsilon, rng)
+            new_state, reward, terminated, truncated, info = env.step(action)
+            q_learning_update(Qtable, state, action, reward, new_state, terminated,
+                              config.learning_rate, config.discount_factor)
+            state = new_state
+            if terminated or truncated:
+                break
+    ### END SOLUTION
+    return Qtable
+
+
+def evaluate_agent(env, max_steps, n_eval_episodes, Qtable, seed):
+    """Mean and standard deviation of the greedy policy's total reward per episode."""
+    ### BEGIN SOLUTION
+    episode_rewards = []
+    for episode in range(n_eval_episodes):
+        state, info = env.reset(seed=seed[episode]) if seed else env.reset()
+        total_rewards_ep = 0
+        for step in range(max_steps):
+            action = int(np.argmax(Qtable[state]))
+            state, reward, terminated, truncated, info = env.step(action)
+            total_rewards_ep += reward
+            if terminated or truncated:
+                break
+        episode_rewards.append(total_rewards_ep)
+    return float(np.mean(episode_rewards)), float(np.std(episode_rewards))
+    ### END SOLUTION
+
+
+# %% [markdown]
+# ## 8b. The calm lake
+#
+# Write `calm_lake()`. It returns the world and your settings for it, as a pair `(env, config)`:
+#
+# - the env: `make_env("FrozenLake-v1", is_slippery=False)`. Mind the flag: the lake slips unless
+#   you say otherwise;
+# - the config: a `Config(env_id="FrozenLake-v1", ...)` with the settings you choose. Keep
+#   `max_steps=100`, the lake's own limit.
+#
+# Choose the settings yourself. Think about the reward first: the goal pays the only one. Until
+# the agent has found it once, every value stays 0. What must epsilon do until then?
+#
+# The check watches your `train` on two short runs of its own first. Then it trains on your
+# world with your settings and grades the greedy policy. Here it must reach the goal every time.
+
+# %%
+def calm_lake():
+    """The 4 x 4 lake without slipping, and your settings for it: (env, config)."""
+    ### BEGIN SOLUTION
+    env = make_env("FrozenLake-v1", is_slippery=False)
+    config = Config(env_id="FrozenLake-v1", n_training_episodes=1_000, max_steps=100)
+    ### END SOLUTION
+    return env, config
+
+
+# %%
+check_frozen_lake(calm_lake, train, evaluate_agent, slippery=False)
+### BEGIN HIDDEN TESTS
+for seed in (1, 2):  # other short runs of the checker's before the grade
+    check_frozen_lake(calm_lake, train, evaluate_agent, slippery=False, seed=seed)
+### END HIDDEN TESTS
+
+# %% [markdown]
+# ## 8c. The slippery lake
+#
+# Now write `slippery_lake()`, the same pair for the slippery lake, `make_env("FrozenLake-v1")`.
+#
+# No policy reaches the goal every time here: a slip can always push you into a hole. The check
+# computes the best anyone can do, exactly, from the lake's model. Your greedy policy passes
+# at 70 % of that best. The check says what share you reach.
+#
+# Each move now has three outcomes. Think about the step size: should one update follow the
+# latest slip, or average many? And the agent needs more episodes to see them all.
+
+# %%
+def slippery_lake():
+    """The slippery 4 x 4 lake and your settings for it: (env, config)."""
+    ### BEGIN SOLUTION
+    env = make_env("FrozenLake-v1")
+    config = Config(env_id="FrozenLake-v1", n_training_episodes=3_000, learning_rate=0.1,
+                    discount_factor=0.99, decay_rate=0.002, min_epsilon=0.01, max_steps=100)
+    ### END SOLUTION
+    return env, config
+
+
+# %%
+check_frozen_lake(slippery_lake, train, evaluate_agent, slippery=True)
+### BEGIN HIDDEN TESTS
+for seed in (1, 2):  # other short runs of the checker's before the grade
+    check_frozen_lake(slippery_lake, train, evaluate_agent, slippery=True, seed=seed)
+### END HIDDEN TESTS
+
+# %% [markdown]
+# Both your agents, drawn from their tables. Each cell shows its best value and its greedy move.
+# Compare the two policies cell by cell.
+
+# %%
+# Figure: Two 4 by 4 grids side by side, each cell coloured by its best value with an arrow for the greedy move: on the calm lake the arrows trace a shortest path to the goal; on the slippery lake the agent first moves left into the wall, and many arrows point away from the nearest hole.
+fig, axes = plt.subplots(1, 2, figsize=(9, 4), layout="constrained")
+for ax, (title, make_lake) in zip(axes, [("calm", calm_lake), ("slippery", slippery_lake)]):
+    env, config = make_lake()
+    Qtable = train(env, config, np.random.default_rng(config.seed))
+    share = greedy_return(env, Qtable, 100) / best_return(env, 100)
+    plot_q_table(Qtable, env, ax=ax, title=f"{title} lake: {share:.0%} of the best possible")
+plt.show()
+
+# %% [markdown]
+# ## Why? A question to think about
+#
+# **On the slippery lake your agent's first move is probably *left*, straight into the wall. Is
+# that a mistake?**
+#
+# <details><summary>A model answer</summary>
+#
+# No. From the start, *left* bumps the wall and stays put. Its slips go up, into the other
+# wall, or down. So *left* never lands in the top row. It only stays, or goes down the left
+# column.
+#
+# *Down* could also slip right, into the top row. And the top row is a poor place: below its
+# second cell is a hole, and many slips go down. The exact values say so. With γ = 0.99, the cell below the
+# start is worth 0.56 and the cell to its right 0.50.
+#
+# So the best move is not the one that points at the goal. It is the one whose slips do the
+# least harm. On the calm lake that question never comes up. Every move goes where you send it.
+#
+# </details>
+
+# %%
+# Your progress: every check you passed is in the table.
+show_progress()

@@ -1,0 +1,186 @@
+"""Exercise 8's checker: the worked solution passes fast, its grade agrees with an exact reference
+computed here from the lake's own model, and wrong answers are refused with the real mistake."""
+
+import math
+import time
+from pathlib import Path
+
+import gymnasium as gym
+import jupytext
+import numpy as np
+import pytest
+
+import qlearn_helpers.grading.frozen_lake as lake
+from qlearn_helpers import Config, make_env
+from qlearn_helpers.grading import ExerciseError, check_frozen_lake
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def solution():
+    """The worked solution's functions, run from solutions/08_frozen_lake.py (checks and plots left out)."""
+    names = {}
+    for cell in jupytext.read(ROOT / "solutions" / "08_frozen_lake.py").cells:
+        if cell.cell_type == "code" and ("def " in cell.source or cell.source.startswith("import math")):
+            exec(cell.source, names)
+    return names
+
+
+S = solution()
+CALM = Config(env_id="FrozenLake-v1", n_training_episodes=1_000, max_steps=100)
+
+
+def world(config=CALM, **options):
+    """A make_lake of the learner's: the lake made with options, and config."""
+    def made():
+        return make_env("FrozenLake-v1", **options), config
+    return made
+
+
+def check(make_lake, slippery=False, train=None, evaluate_agent=None):
+    check_frozen_lake(make_lake, train or S["train"], evaluate_agent or S["evaluate_agent"],
+                      slippery=slippery)
+
+
+def refused(make_lake, match, **kwargs):
+    with pytest.raises(ExerciseError, match=match):
+        check(make_lake, **kwargs)
+
+
+def exact_success(P, policy, steps):
+    """Chance that policy reaches the goal within steps moves from state 0 (from P, over steps left)."""
+    value = [0.0] * len(P)
+    for _ in range(steps):
+        value = [sum(p * (r + (0.0 if done else value[s2])) for p, s2, r, done in P[s][policy(s, value)])
+                 for s in range(len(P))]
+    return value[0]
+
+
+def test_the_solution_passes_both_lakes_within_five_seconds_each(capsys):
+    for make_lake, slippery in ((S["calm_lake"], False), (S["slippery_lake"], True)):
+        start = time.perf_counter()
+        check(make_lake, slippery=slippery)
+        assert time.perf_counter() - start < 5
+    out = capsys.readouterr().out
+    assert "✓ calm_lake is correct: your agent reaches the goal every time, in 6 moves" in out
+    assert "✓ slippery_lake is correct" in out and "of the best possible" in out
+
+
+def test_the_slippery_grade_is_the_exact_chance_of_the_greedy_policy(capsys):
+    env, config = S["slippery_lake"]()
+    table = S["train"](env, config, np.random.default_rng(config.seed))
+    P = gym.make("FrozenLake-v1").unwrapped.P  # the model straight from Gymnasium
+    mine = exact_success(P, lambda s, v: int(np.argmax(table[s])), 100)
+    best = exact_success(P, lambda s, v: max(range(4), key=lambda a: sum(
+        p * (r + (0.0 if d else v[s2])) for p, s2, r, d in P[s][a])), 100)
+    check(S["slippery_lake"], slippery=True)
+    out = capsys.readouterr().out
+    assert f"succeeds {mine:.1%} of the time, {mine / best:.0%} of the best possible {best:.1%}" in out
+    assert 0.7 * best <= mine <= best and math.isclose(best, 0.744, abs_tol=0.001)
+
+
+def test_not_written_yet_is_said_before_anything_else():
+    def train(env, config, rng):
+        raise NotImplementedError
+
+    def calm_lake():
+        raise NotImplementedError
+
+    refused(S["calm_lake"], "train is not written yet", train=train)
+    refused(calm_lake, "calm_lake is not written yet")
+
+
+@pytest.mark.parametrize("make_lake, slippery, match", [
+    (world(), False, "returned a slippery lake: FrozenLake slips unless told not to"),
+    (world(is_slippery=False), True, "returned a lake that does not slip"),
+    (world(map_name="8x8"), False, "8 x 8 lake with another map: this exercise is the 4 x 4 one"),
+    (world(success_rate=0.5), True, "other slips or rewards than the standard"),
+    (world(is_slippery=False, reward_schedule=(1, -1, 0)), False, "other slips or rewards"),
+    (world(Config(n_training_episodes=1_000), is_slippery=False), False,
+     "Config's default is the cliff"),
+    (world(CALM.replace(max_steps=5), is_slippery=False), False, "goal, which is 6 moves from"),
+    (lambda: make_env("CliffWalking-v1"), False, "must return a pair"),
+    (lambda: (make_env("CliffWalking-v1"), CALM), False, "returned CliffWalking-v1"),
+    (lambda: (CALM, make_env("FrozenLake-v1")), False, "an environment first; got Config"),
+])
+def test_the_wrong_world_or_settings_are_named(make_lake, slippery, match):
+    refused(make_lake, match, slippery=slippery)
+
+
+def test_epsilon_that_decays_too_fast_never_finds_the_goal():
+    fast = CALM.replace(n_training_episodes=300, decay_rate=0.05)
+    refused(world(fast, is_slippery=False), r"never reaches the goal: in its 300 training episodes "
+            r"your agent never reached the goal.*about once in 72 episodes.*below 0.1 from episode "
+            r"59 on \(decay_rate=0.05\)")
+
+
+def test_no_discount_lets_the_greedy_policy_go_round_in_circles():
+    refused(world(CALM.replace(discount_factor=1.0), is_slippery=False),
+            "with discount_factor=1 a detour is worth as much as the shortest way")
+
+
+def test_a_large_step_size_on_the_slippery_lake_is_named():
+    jumpy = Config(env_id="FrozenLake-v1", n_training_episodes=2_000, learning_rate=0.7,
+                   discount_factor=0.99, decay_rate=0.002, min_epsilon=0.01, max_steps=100, seed=1)
+    refused(world(jumpy), r"reaches the goal in \d+\.\d% of episodes, below the pass mark of 52.1% "
+            r"\(70% of the best possible, 74.4%\): a step size of 0.7", slippery=True)
+
+
+def test_too_little_exploration_on_the_slippery_lake_says_what_it_saw():
+    short = Config(env_id="FrozenLake-v1", n_training_episodes=800, learning_rate=0.1,
+                   decay_rate=0.005, max_steps=100)
+    refused(world(short), r"reaches the goal in 36.9% of episodes, below the pass mark.*your agent "
+            r"reached the goal in 73 of its 800 training episodes.*below 0.1 from episode 589 on",
+            slippery=True)
+
+
+def test_an_evaluation_on_another_world_or_a_wrong_one_is_refused():
+    def own_world(env, max_steps, n, Qtable, seed):
+        return S["evaluate_agent"](make_env("FrozenLake-v1"), max_steps, n, Qtable, seed)
+
+    def summed(env, max_steps, n, Qtable, seed):
+        mean, std = S["evaluate_agent"](env, max_steps, n, Qtable, seed)
+        return mean * n, std
+
+    refused(S["calm_lake"], "played another world than the env it was given", evaluate_agent=own_world)
+    refused(S["slippery_lake"], r"gave \(36\d, .*the same episodes give \(0\.7\d*, ", slippery=True,
+            evaluate_agent=summed)
+    refused(S["calm_lake"], r"must return \(mean_reward, std_reward\); got 1.0",
+            evaluate_agent=lambda *args: 1.0)
+
+
+def test_a_wrong_loop_is_named_before_any_grade():
+    def truncated_flag(env, config, rng):
+        Qtable = S["initialize_q_table"](env.observation_space.n, env.action_space.n)
+        for episode in range(config.n_training_episodes):
+            epsilon = S["decay_epsilon"](episode, config.min_epsilon, config.max_epsilon, config.decay_rate)
+            state, info = env.reset(seed=config.seed if episode == 0 else None)
+            for _ in range(config.max_steps):
+                action = S["epsilon_greedy"](Qtable, state, epsilon, rng)
+                new_state, reward, terminated, truncated, info = env.step(action)
+                S["q_learning_update"](Qtable, state, action, reward, new_state, truncated,
+                                       config.learning_rate, config.discount_factor)
+                state = new_state
+                if terminated or truncated:
+                    break
+        return Qtable
+
+    refused(S["calm_lake"], "you passed truncated where the update needs terminated", train=truncated_flag)
+    refused(S["calm_lake"], "return the Q-table, a numpy array of shape",
+            train=lambda env, config, rng: S["train"](env, config, rng).tolist())
+
+    def cliff_sized(env, config, rng):  # right on the cliff's probes, wrong on the lake
+        S["initialize_q_table"] = lambda states, actions: np.zeros((48, 4))
+        return S["train"](env, config, rng)
+
+    try:
+        refused(S["calm_lake"], r"array of shape \(16, 4\); got \(48, 4\)", train=cliff_sized)
+    finally:
+        S.update(solution())
+
+
+def test_training_that_takes_too_long_is_stopped_with_what_it_did(monkeypatch):
+    monkeypatch.setattr(lake, "TRAIN_TIME_LIMIT", 0.5)
+    endless = CALM.replace(n_training_episodes=200_000)
+    refused(world(endless, is_slippery=False), r"train was stopped after 0.5 s after \d+ of your "
+            "200000 episodes: train fewer")

@@ -396,7 +396,13 @@ quiz("08_beyond_cliffwalking")
 # %% [markdown]
 # ## Your turn
 #
-# Take a world from above and tune it yourself. Train with `train_many`, evaluate with
+# Open [exercise 8 — your whole agent on FrozenLake](../exercises/08_frozen_lake.ipynb)
+# ([in Colab](https://colab.research.google.com/github/qlearn-course/qlearn-course/blob/main/exercises/08_frozen_lake.ipynb)).
+# You build the agent from your own functions, on the 4 × 4 lake. First the calm lake, then
+# the slippery one. Its checker grades your agent and says what to change. A worked version is in
+# `solutions/`, for afterwards.
+#
+# Then take a world from above and tune it yourself. Train with `train_many`, evaluate with
 # `evaluate_runs`, and bring the interval closer to the exact answer with fewer episodes than
 # `WORLDS` uses.
 #

@@ -31,6 +31,9 @@ MISTAKES = {
     "06_evaluation": ("            if terminated or truncated:\n                break\n", "",
                       "check_evaluate_agent"),
     "07_sarsa": ("Qtable[new_state, new_action]", "np.max(Qtable[new_state])", "check_sarsa_update"),
+    # The calm lake made with FrozenLake's default, which slips: only the calm lake's cell loses.
+    "08_frozen_lake": ('make_env("FrozenLake-v1", is_slippery=False)', 'make_env("FrozenLake-v1")',
+                       "check_frozen_lake_calm_lake"),
     "10_double_q_learning": ("future = 0.0 if terminated else Qtable_b[new_state, best_next]",
                              "future = 0.0 if terminated else Qtable_a[new_state, best_next]",
                              "check_double_q_learning_update"),  # the same table chooses and values
@@ -220,7 +223,7 @@ def hidden_calls(source):
     """(checker, seed, arguments) of every checker call the hidden region of a test cell makes."""
     hidden = source.split("### BEGIN HIDDEN TESTS")[1].split("### END HIDDEN TESTS")[0]
     calls = []
-    names = Names({check: (lambda *args, seed=0, check=check: calls.append((check, seed, args)))
+    names = Names({check: (lambda *args, seed=0, check=check, **_: calls.append((check, seed, args)))
                    for check in course.POINTS}, Config=Config, config=Config(n_training_episodes=500))
     exec(hidden, {}, names)
     return calls

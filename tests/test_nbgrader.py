@@ -37,7 +37,7 @@ MISTAKES = {
     "10_double_q_learning": ("future = 0.0 if terminated else Qtable_b[new_state, best_next]",
                              "future = 0.0 if terminated else Qtable_a[new_state, best_next]",
                              "check_double_q_learning_update"),  # the same table chooses and values
-    "11_capstone": ("n_training_episodes=12_000", "n_training_episodes=300", "check_capstone_lake_choices"),
+    "11_capstone": ("n_training_episodes=5_000", "n_training_episodes=300", "check_capstone_lake_choices"),
 }
 
 

@@ -40,7 +40,7 @@ from qlearn_helpers.grading import check_frozen_lake
 from qlearn_helpers.grading.progress import show_progress
 
 # %%
-# Figure: The 4 by 4 frozen lake as Gymnasium draws it: the start at the top left, the present (the goal) at the bottom right, and four holes in the ice.
+# Figure: The 4 by 4 frozen lake as Gymnasium draws it: the start S at the top left with the agent on it, the goal G with a flag at the bottom right, and four holes in the ice.
 plot_worlds({"FrozenLake-v1, 4 x 4": make_env("FrozenLake-v1", render_mode="rgb_array")})
 plt.show()
 

@@ -37,9 +37,9 @@ def world(config=CALM, **options):
     return made
 
 
-def check(make_lake, slippery=False, train=None, evaluate_agent=None):
+def check(make_lake, slippery=False, train=None, evaluate_agent=None, seed=0):
     check_frozen_lake(make_lake, train or S["train"], evaluate_agent or S["evaluate_agent"],
-                      slippery=slippery)
+                      slippery=slippery, seed=seed)
 
 
 def refused(make_lake, match, **kwargs):
@@ -64,6 +64,13 @@ def test_the_solution_passes_both_lakes_within_five_seconds_each(capsys):
     out = capsys.readouterr().out
     assert "✓ calm_lake is correct: your agent reaches the goal every time, in 6 moves" in out
     assert "✓ slippery_lake is correct" in out and "of the best possible" in out
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_the_hidden_tests_other_short_runs_pass_the_solution_too(seed, capsys):
+    check(S["calm_lake"], seed=seed)
+    check(S["slippery_lake"], slippery=True, seed=seed)
+    assert capsys.readouterr().out.count("✓") == 2
 
 
 def test_the_slippery_grade_is_the_exact_chance_of_the_greedy_policy(capsys):

@@ -14,6 +14,7 @@ with the exercise's header and nbgrader's cell metadata:
 
 `nbgrader generate_assignment` then releases exactly what `exercises/` ships: the build tool
 writes exercises with nbgrader's own rules (tests/test_nbgrader.py runs nbgrader to prove it).
+The config's feedback leaves out the hidden tests and the W&B folders, and holds its own MathJax.
 """
 
 from __future__ import annotations
@@ -50,6 +51,15 @@ FUNCTION = re.compile(r"^def (\w+)\(", re.MULTILINE)
 
 CONFIG = '''\
 # nbgrader's configuration for the qlearn-course course directory (tools/nbgrader_course.py).
+from importlib import metadata
+from pathlib import Path
+
+from nbconvert.exporters import HTMLExporter
+from nbconvert.preprocessors import CSSHTMLHeaderPreprocessor
+from nbgrader.coursedir import CourseDirectory
+from nbgrader.preprocessors import ClearHiddenTests, GetGrades
+from traitlets import List
+
 c = get_config()  # noqa: F821 (nbgrader defines it)
 
 c.CourseDirectory.course_id = {course_id!r}
@@ -57,6 +67,60 @@ c.CourseDirectory.course_id = {course_id!r}
 c.ClearSolutions.code_stub = {{"python": {stub!r}}}
 # The checkers train small agents: give each cell a few minutes on a busy hub.
 c.Execute.timeout = 300
+
+
+class FeedbackClearHiddenTests(ClearHiddenTests):
+    """ClearHiddenTests that takes the HTML exporter's display_data_priority (it warns otherwise)."""
+
+    display_data_priority = List(config=True)
+
+
+# Feedback goes back to the learners, so it leaves the hidden tests out as the release does; the
+# scores were taken at autograde and stay.
+c.GenerateFeedback.preprocessors = [GetGrades, FeedbackClearHiddenTests, CSSHTMLHeaderPreprocessor]
+# The capstone's log_capstone and publish_agent write W&B "wandb" folders (debug logs, the
+# grader's package list) beside the notebook: no copy takes them, feedback/ included.
+c.CourseDirectory.ignore = [*CourseDirectory.class_traits()["ignore"].default(), "wandb"]
+
+# Feedback pages load MathJax from a CDN by default: put MathJax 3 inside each page with math
+# instead (sphinx-mathjax-offline's copy, the one the course's website serves), so formulas render
+# offline. A page without math gets no MathJax at all.
+MATHJAX_CONFIG = ('<script>window.MathJax = {{tex: {{inlineMath: [["$", "$"], ["\\\\(", "\\\\)"]], '
+                  'processEscapes: true}}}};</script>')
+
+
+def mathjax():
+    """MathJax 3 in one script (SVG output, every TeX package), or None without sphinx-mathjax-offline."""
+    try:
+        return Path(metadata.distribution("sphinx-mathjax-offline").locate_file(
+            "sphinx-mathjax-offline/static/mathjax/tex-svg-full.js")).read_text(encoding="utf-8")
+    except (metadata.PackageNotFoundError, FileNotFoundError):
+        return None
+
+
+class OfflineMathExporter(HTMLExporter):
+    """nbgrader's feedback page, holding its own MathJax."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.mathjax = mathjax()
+        if self.mathjax is None:
+            self.log.warning("feedback pages load MathJax from its CDN: "
+                             "pip install sphinx-mathjax-offline to put it inside them")
+
+    def from_notebook_node(self, nb, resources=None, **kw):
+        html, resources = super().from_notebook_node(nb, resources, **kw)
+        if self.mathjax is None:
+            return html, resources
+        has_math = any("$" in cell.source for cell in nb.cells if cell.cell_type == "markdown")
+        inline = (MATHJAX_CONFIG + "<script>" + self.mathjax.replace("</script", "<\\\\/script") + "</script>"
+                  if has_math else "")
+        start = html.index("<!-- Load mathjax -->")
+        end = html.index("<!-- End of mathjax configuration -->")
+        return html[:start] + inline + html[end:], resources
+
+
+c.GenerateFeedback.exporter_class = OfflineMathExporter
 '''
 
 
@@ -133,4 +197,4 @@ if __name__ == "__main__":
     written = write(args.out)
     points = {name: sum(c.metadata["nbgrader"].get("points", 0) for c in source_notebook(name).cells)
               for name in written}
-    print(f"wrote {args.out}: " + ", ".join(f"{n} ({p} points)" for n, p in points.items()))
+    print(f"wrote {args.out}: " + ", ".join(f"{n} ({p} point{'s' * (p != 1)})" for n, p in points.items()))

@@ -1,11 +1,15 @@
-"""The real nbgrader on the course directory tools/nbgrader_course.py writes: the release is
-exactly exercises/, and autograding gives the solution full marks, the untouched release zero,
-a known mistake the loss of that part only, and a learner tuned to the visible checks the loss
-of the hidden ones (the solutions' own hidden tests: the checkers on other seeds and settings). One
-temporary course, one autograde pass for every submission."""
+"""The real nbgrader on the course directory tools/nbgrader_course.py writes, through the local trial
+of docs/instructors.md command for command: the release is exactly exercises/, and autograding gives
+the solution full marks, the untouched release zero, one mistake in each assignment the loss of that
+part only, and a learner tuned to the visible checks the loss of the hidden ones (the solutions' own
+hidden tests: the checkers on other seeds and settings). The feedback pages hold no hidden test and
+no W&B folder, and their formulas render with every outside request blocked. One temporary course,
+one autograde pass for every submission."""
 
-import csv
+import html
 import os
+import re
+import shlex
 import subprocess
 import sys
 from pathlib import Path
@@ -16,11 +20,12 @@ import pytest
 from qlearn_helpers import Config
 
 ROOT = Path(__file__).resolve().parents[1]
+GUIDE = ROOT / "docs" / "instructors.md"
 sys.path.insert(0, str(ROOT / "tools"))
 import nbgrader_course as course  # noqa: E402
 
-# One known mistake per exercise: (text in the solution, its replacement, the checker that must
-# catch it). Exercises without an entry are submitted solved by this learner.
+# One mistake per assignment, each in one function of the solution: (text in the solution, its
+# replacement, the grade cell that must lose its points while every other keeps them).
 MISTAKES = {
     "02_q_table": ("np.zeros((state_space, action_space))", "np.zeros((action_space, state_space))",
                    "check_initialize_q_table"),
@@ -34,13 +39,14 @@ MISTAKES = {
     "10_double_q_learning": ("future = 0.0 if terminated else Qtable_b[new_state, best_next]",
                              "future = 0.0 if terminated else Qtable_a[new_state, best_next]",
                              "check_double_q_learning_update"),  # the same table chooses and values
-    "11_capstone": ("n_training_episodes=12_000", "n_training_episodes=300", "check_capstone_lake_choices"),
+    "11_capstone": ("n_training_episodes=5_000", "n_training_episodes=300", "check_capstone_lake_choices"),
 }
 
 
 # A train() that makes CliffWalking's table whatever the world: the visible check trains on the
 # cliff only, the hidden ones on the slippery lake and Taxi as well.
 CLIFF_ONLY = ("initialize_q_table(env.observation_space.n, env.action_space.n)", "initialize_q_table(48, 4)")
+CHECKSUM_WARNING = re.compile(r"Attribute 'checksum' for cell (\w+) has changed")
 
 
 def tuned_learner():
@@ -58,11 +64,19 @@ def tuned_learner():
     return np.ones((state_space, action_space))'''
 
 
-def nbgrader(root, *args):
-    """Run the nbgrader command in the course directory (alembic, which it calls, beside it)."""
+def trial_commands():
+    """The commands of the guide's local trial, in order (the learner's cd, mkdir and cp left out)."""
+    section = re.split(r"\n##+ ", GUIDE.read_text().split("### A local trial of the whole workflow")[1])[0]
+    lines = [line.split("  #")[0].strip()
+             for block in re.findall(r"```bash\n(.*?)```", section, re.S) for line in block.splitlines()]
+    return [shlex.split(line) for line in lines if line.split(" ")[0] in ("python", "nbgrader")]
+
+
+def run(folder, *args):
+    """Run this venv's Python in folder, its nbgrader too (and alembic, which nbgrader calls)."""
     env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
-    proc = subprocess.run([sys.executable, "-m", "nbgrader", *args], cwd=root, env=env,
-                          capture_output=True, text=True, timeout=900)
+    proc = subprocess.run([sys.executable, *args], cwd=folder, env=env, capture_output=True, text=True,
+                          timeout=900)
     assert proc.returncode == 0 and "ERROR" not in proc.stderr, proc.stderr[-4000:]
     return proc
 
@@ -81,51 +95,72 @@ def submit(root, student, name, nb):
     nbformat.write(nb, target)
 
 
-@pytest.fixture(scope="module")
-def graded(tmp_path_factory):
-    root = tmp_path_factory.mktemp("course")
-    names = course.write(root)
-
-    nbgrader(root, "generate_assignment", "*")
+def hand_in(root, names):
+    """The learners' submissions: solved, untouched, one mistake each, and tuned to the visible checks."""
     for name in names:
         release = nbformat.read(root / "release" / name / f"{name}.ipynb", as_version=4)
         source = by_id(nbformat.read(root / "source" / name / f"{name}.ipynb", as_version=4))
-        solved, mistaken = nbformat.from_dict(release), nbformat.from_dict(release)
+        solved = nbformat.from_dict(release)
         for grade_id, cell in by_id(solved).items():
             if cell.metadata["nbgrader"]["solution"]:
                 cell.source = source[grade_id].source
-        for grade_id, cell in by_id(mistaken).items():
-            if cell.metadata["nbgrader"]["solution"]:
-                cell.source = source[grade_id].source
-                if name in MISTAKES and MISTAKES[name][0] in cell.source:
-                    cell.source = cell.source.replace(*MISTAKES[name][:2])
-        assert cells(mistaken) != cells(solved) or name not in MISTAKES, f"{name}: update MISTAKES"
+        submit(root, "solved", name, solved)
+        submit(root, "untouched", name, release)
+        if name in MISTAKES:
+            mistaken = nbformat.from_dict(solved)
+            broken = [cell for cell in by_id(mistaken).values()
+                      if cell.metadata["nbgrader"]["solution"] and MISTAKES[name][0] in cell.source]
+            assert len(broken) == 1, f"{name}: MISTAKES must match one solution cell, not {len(broken)}"
+            broken[0].source = broken[0].source.replace(*MISTAKES[name][:2])
+            submit(root, "mistaken", name, mistaken)
         if name == "05_training":  # a loop that works on the visible check's world only
             tuned = nbformat.from_dict(solved)
             by_id(tuned)["train"].source = by_id(tuned)["train"].source.replace(*CLIFF_ONLY)
             assert cells(tuned) != cells(solved)
             submit(root, "tuned", name, tuned)
-        submit(root, "solved", name, solved)
-        submit(root, "untouched", name, release)
-        submit(root, "mistaken", name, mistaken)
     tuned = nbformat.read(root / "release" / "02_q_table" / "02_q_table.ipynb", as_version=4)
     by_id(tuned)["initialize_q_table"].source = tuned_learner()
     submit(root, "tuned", "02_q_table", tuned)
 
-    nbgrader(root, "autograde", "*")
-    nbgrader(root, "export")
-    with open(root / "grades.csv", newline="") as f:
-        rows = {(r["student_id"], r["assignment"]): r for r in csv.DictReader(f)}
-    return root, names, rows
+
+@pytest.fixture(scope="module")
+def graded(tmp_path_factory):
+    """The guide's local trial on a scratch course: its commands run in order, the learners hand in
+    after generate_assignment; returns the course, the assignments and each command's output."""
+    root = tmp_path_factory.mktemp("course")
+    out = {}
+    for command in trial_commands():
+        if command[0] == "python":  # from the repository, into the scratch course directory
+            out["write"] = run(ROOT, command[1], "--out", str(root))
+            continue
+        out[command[1]] = run(root, "-m", *command)
+        if command[1] == "generate_assignment":
+            hand_in(root, course.assignments())
+    return root, course.assignments(), out
 
 
-def cell_scores(root, student, name):
-    """Points per autograded cell, read back from nbgrader's gradebook."""
+def test_the_trial_is_write_generate_autograde_feedback():
+    assert [c[:2] for c in trial_commands()] == [
+        ["python", "tools/nbgrader_course.py"], ["nbgrader", "generate_assignment"],
+        ["nbgrader", "autograde"], ["nbgrader", "generate_feedback"]]
+    assert "`submitted/<learner>/<assignment>/<assignment>.ipynb`" in GUIDE.read_text()
+
+
+def scores(root, student, name):
+    """(score, max score) of a submission, then of each of its autograded cells, from the gradebook."""
     from nbgrader.api import Gradebook
 
     with Gradebook(f"sqlite:///{root / 'gradebook.db'}", course.COURSE_ID) as gb:
+        submission = gb.find_submission(name, student)
         notebook = gb.find_submission_notebook(name, name, student)
-        return {g.name: (g.score, g.max_score) for g in notebook.grades if g.max_score}
+        return ((submission.score, submission.max_score),
+                {g.name: (g.score, g.max_score) for g in notebook.grades if g.max_score})
+
+
+def graded_ids(name):
+    """The grade ids of an assignment's test cells, in notebook order."""
+    return [c.metadata["nbgrader"]["grade_id"] for c in course.source_notebook(name).cells
+            if c.metadata["nbgrader"]["grade"]]
 
 
 def test_the_release_is_exactly_what_exercises_ships(graded):
@@ -152,28 +187,34 @@ def test_the_source_marks_solutions_tests_and_read_only_cells(graded):
 
 
 def test_the_solution_gets_full_marks(graded):
-    root, names, rows = graded
+    root, names, _ = graded
     for name in names:
-        row = rows[("solved", name)]
-        assert float(row["score"]) == float(row["max_score"]) > 0, row
-        assert all(score == top for score, top in cell_scores(root, "solved", name).values())
+        (score, top), cell = scores(root, "solved", name)
+        assert score == top > 0, (name, score, top)
+        assert all(score == top for score, top in cell.values()), (name, cell)
 
 
 def test_the_untouched_release_gets_zero(graded):
-    root, names, rows = graded
+    root, names, _ = graded
     for name in names:
-        assert float(rows[("untouched", name)]["score"]) == 0.0
+        assert scores(root, "untouched", name)[0][0] == 0.0, name
 
 
-def test_a_known_mistake_loses_that_part_and_keeps_the_others(graded):
-    root, names, rows = graded
-    for name in names:
-        scores = cell_scores(root, "mistaken", name)
-        caught = MISTAKES[name][2] if name in MISTAKES else None
-        for grade_id, (score, top) in scores.items():
-            assert score == (0 if grade_id == caught else top), (name, grade_id, score)
-        lost = scores[caught][1] if caught else 0
-        assert float(rows[("mistaken", name)]["score"]) == float(rows[("mistaken", name)]["max_score"]) - lost
+def test_every_assignment_has_a_one_mistake_submission():
+    names = course.assignments()
+    assert [name for name in names if name not in MISTAKES] == [], "give each a MISTAKES entry"
+    for name, (_, _, caught) in MISTAKES.items():
+        assert caught in graded_ids(name), (name, caught, graded_ids(name))
+
+
+def test_one_mistake_loses_that_part_and_keeps_the_others(graded):
+    root, names, _ = graded
+    for name in MISTAKES:
+        (score, top), cell = scores(root, "mistaken", name)
+        caught = MISTAKES[name][2]
+        assert {grade_id: got for grade_id, (got, _) in cell.items()} == {
+            grade_id: 0 if grade_id == caught else full for grade_id, (_, full) in cell.items()}, name
+        assert score == top - cell[caught][1], (name, score, top)
 
 
 def test_the_double_q_mistake_is_named_in_the_graded_notebook(graded):
@@ -185,8 +226,8 @@ def test_the_double_q_mistake_is_named_in_the_graded_notebook(graded):
 
 
 def test_hidden_tests_run_at_grading_and_catch_code_tuned_to_the_visible_checks(graded):
-    root, _, rows = graded
-    assert float(rows[("tuned", "02_q_table")]["score"]) == 0.0
+    root, _, _ = graded
+    assert scores(root, "tuned", "02_q_table")[0] == (0.0, 1.0)
     graded_nb = nbformat.read(root / "autograded" / "tuned" / "02_q_table" / "02_q_table.ipynb",
                               as_version=4)
     check = by_id(graded_nb)["check_initialize_q_table"]
@@ -196,15 +237,32 @@ def test_hidden_tests_run_at_grading_and_catch_code_tuned_to_the_visible_checks(
 
 
 def test_hidden_tests_train_on_other_worlds_than_the_visible_check(graded):
-    root, _, rows = graded
-    assert cell_scores(root, "tuned", "05_training") == {"check_q_learning_update": (2, 2),
-                                                          "check_train": (0, 3)}
-    assert float(rows[("tuned", "05_training")]["score"]) == 2.0
+    root, _, _ = graded
+    assert scores(root, "tuned", "05_training") == ((2.0, 5.0), {"check_q_learning_update": (2, 2),
+                                                                 "check_train": (0, 3)})
     graded_nb = nbformat.read(root / "autograded" / "tuned" / "05_training" / "05_training.ipynb",
                               as_version=4)
     outputs = str(by_id(graded_nb)["check_train"].outputs)
     assert outputs.count("✓ train is correct") == 2  # the visible check and the hidden one on the cliff
     assert "ExerciseError" in outputs and "shape (16, 4)" in outputs  # then the slippery lake
+
+
+def test_the_checksum_warning_names_exactly_the_cells_with_hidden_tests(graded):
+    """nbgrader #1961: the gradebook keeps the checksum of a test cell with its hidden tests."""
+    root, names, out = graded
+    warned, submission = {}, None
+    for line in out["autograde"].stderr.splitlines():
+        converting = re.search(r"Converting notebook .*/submitted/(\w+)/(\w+)/", line)
+        if converting:
+            submission = converting.groups()
+            warned[submission] = []
+        elif CHECKSUM_WARNING.search(line):
+            warned[submission].append(CHECKSUM_WARNING.search(line).group(1))
+    assert len(warned) == len(list(root.glob("submitted/*/*/*.ipynb")))
+    for (student, name), cell_ids in warned.items():
+        hidden = [c.metadata["nbgrader"]["grade_id"] for c in course.source_notebook(name).cells
+                  if "BEGIN HIDDEN TESTS" in c.source]
+        assert cell_ids == hidden, (student, name)
 
 
 class Names(dict):
@@ -240,15 +298,123 @@ def test_every_hidden_test_calls_its_checkers_on_several_other_case_sets_and_tra
 
 
 @pytest.mark.parametrize("guide", ["docs/instructors.md", "README.md"])
-def test_the_instructors_guide_gives_the_points_nbgrader_exports(graded, guide):
-    import re
-
-    _, names, rows = graded
+def test_the_instructors_guide_gives_the_points_nbgrader_grades(graded, guide):
+    root, names, _ = graded
     text = (ROOT / guide).read_text()
     table = {name: float(points)
              for name, points in re.findall(r"^ *\| `(\w+)` \|.*\| (\d+) \|$", text, re.M)}
     assert {name: table.get(name) for name in names} == {
-        name: float(rows[("solved", name)]["max_score"]) for name in names}
+        name: scores(root, "solved", name)[0][1] for name in names}
     total = re.search(r"Points \((\d+) in all", text)
     if total:
         assert float(total.group(1)) == sum(table[name] for name in names)
+
+
+def test_the_course_writer_counts_one_point_in_the_singular(graded):
+    _, _, out = graded
+    printed = out["write"].stdout
+    assert "02_q_table (1 point)," in printed and "(1 points)" not in printed
+    assert "05_training (5 points)" in printed
+
+
+def page_text(path):
+    """What a feedback page shows: its HTML without tags, entities decoded."""
+    return html.unescape(re.sub(r"<[^>]+>", "", path.read_text(encoding="utf-8")))
+
+
+def feedback_pages(root):
+    pages = sorted(root.glob("feedback/*/*/*.html"))
+    assert len(pages) == len(list(root.glob("submitted/*/*/*.ipynb")))
+    return pages
+
+
+def test_feedback_keeps_the_scores_and_leaves_out_the_hidden_tests(graded):
+    root, _, _ = graded
+    for page in feedback_pages(root):
+        student, name = page.parts[-3:-1]
+        source = course.source_notebook(name)
+        release = {line.strip() for _, text in cells(nbformat.read(
+            root / "release" / name / f"{name}.ipynb", as_version=4)) for line in text.splitlines()}
+        hidden = {line.strip() for cell in source.cells if "BEGIN HIDDEN TESTS" in cell.source
+                  for line in cell.source.split("### BEGIN HIDDEN TESTS")[1].split("### END HIDDEN TESTS")[0]
+                  .splitlines()} - release - {""}
+        text = page_text(page)
+        assert hidden and "HIDDEN TESTS" not in text and [line for line in hidden if line in text] == []
+        (score, top), cell = scores(root, student, name)
+        assert [(float(a), float(b)) for a, b in re.findall(r"\(Score: ([\d.]+) / ([\d.]+)\)", text)] == [
+            (score, top), *(cell[grade_id] for grade_id in graded_ids(name))], (student, name)
+        for grade_id in graded_ids(name):  # the visible part of every test cell is still there
+            assert by_id(source)[grade_id].source.split("\n")[0] in text
+
+
+def test_feedback_holds_no_wandb_folder(graded):
+    root, _, _ = graded
+    written = root / "autograded" / "solved" / "11_capstone"
+    assert list(written.rglob("wandb"))  # log_capstone and publish_agent wrote W&B folders at grading
+    assert [p for p in (root / "feedback").rglob("*") if "wandb" in p.parts] == []
+    assert (root / "feedback" / "solved" / "11_capstone" / "11_capstone.html").exists()
+
+
+def test_without_sphinx_mathjax_offline_feedback_keeps_the_cdn_and_says_so(caplog):
+    from traitlets.config import Config as TraitletsConfig
+
+    namespace = {"get_config": TraitletsConfig}
+    exec(course.CONFIG.format(course_id=course.COURSE_ID, stub="pass"), namespace)
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_markdown_cell("the return $G_t$")])
+    with_mathjax = namespace["OfflineMathExporter"]().from_notebook_node(nb)[0]
+    namespace["mathjax"] = lambda: None
+    with caplog.at_level("WARNING"):
+        without = namespace["OfflineMathExporter"]().from_notebook_node(nb)[0]
+    assert "cdnjs.cloudflare.com/ajax/libs/mathjax" in without and "libs/mathjax" not in with_mathjax
+    assert "window.MathJax = " in with_mathjax
+    assert [r.getMessage() for r in caplog.records] == [
+        "feedback pages load MathJax from its CDN: pip install sphinx-mathjax-offline to put it inside them"]
+
+
+CHROMIUM = Path("/usr/bin/chromium")
+
+
+def test_feedback_math_renders_offline(graded):
+    """Every page with a formula holds MathJax and fetches no script; in Chromium with every outside
+    request blocked, each formula is typeset and no raw TeX is left."""
+    root, _, _ = graded
+    with_math = [page for page in feedback_pages(root)
+                 if any("$" in text for kind, text in cells(course.source_notebook(page.parts[-2]))
+                        if kind == "markdown")]
+    assert {page.parts[-2] for page in with_math} >= {"04_values", "05_training", "07_sarsa"}
+    for page in feedback_pages(root):
+        markup = page.read_text(encoding="utf-8")
+        assert re.findall(r"<script[^>]*\ssrc=", markup) == [] and "cdnjs" not in markup, page
+        assert ("MathJax" in markup) == (page in with_math), page
+    if not CHROMIUM.exists():
+        pytest.skip("the browser half needs Debian's chromium at /usr/bin/chromium")
+    from playwright.sync_api import sync_playwright
+
+    outside = []
+
+    def local_only(route):
+        if route.request.url.startswith("file:"):
+            route.continue_()
+        else:
+            outside.append((route.request.resource_type, route.request.url))
+            route.abort()
+
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=str(CHROMIUM), headless=True,
+                                    args=["--no-sandbox", "--disable-gpu", "--disable-background-networking"])
+        try:
+            tab = browser.new_page()
+            tab.route("**/*", local_only)
+            for path in sorted({page.parts[-2]: page for page in with_math}.values()):
+                tab.goto(path.as_uri())
+                tab.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise",
+                                      timeout=15_000)
+                tab.evaluate("MathJax.startup.promise")
+                typeset = tab.evaluate("document.querySelectorAll('mjx-container').length")
+                raw = tab.evaluate("""(() => { const d = document.body.cloneNode(true);
+                    d.querySelectorAll('pre, code, script, style, mjx-container').forEach(e => e.remove());
+                    return d.innerText.match(/\\$[^$\\n]+\\$/g) || []; })()""")
+                assert typeset > 0 and raw == [], (path, typeset, raw)
+        finally:
+            browser.close()
+    assert [url for kind, url in outside if kind == "script"] == []  # the Colab badge, an image, may ask

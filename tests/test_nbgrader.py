@@ -6,6 +6,7 @@ hidden tests: the checkers on other seeds and settings). The feedback pages hold
 no W&B folder, and their formulas render with every outside request blocked. One temporary course,
 one autograde pass for every submission."""
 
+import functools
 import html
 import os
 import re
@@ -157,9 +158,15 @@ def scores(root, student, name):
                 {g.name: (g.score, g.max_score) for g in notebook.grades if g.max_score})
 
 
+@functools.cache
+def source_notebook(name):
+    """An assignment's source notebook, built once (the tests only read it)."""
+    return course.source_notebook(name)
+
+
 def graded_ids(name):
     """The grade ids of an assignment's test cells, in notebook order."""
-    return [c.metadata["nbgrader"]["grade_id"] for c in course.source_notebook(name).cells
+    return [c.metadata["nbgrader"]["grade_id"] for c in source_notebook(name).cells
             if c.metadata["nbgrader"]["grade"]]
 
 
@@ -260,7 +267,7 @@ def test_the_checksum_warning_names_exactly_the_cells_with_hidden_tests(graded):
             warned[submission].append(CHECKSUM_WARNING.search(line).group(1))
     assert len(warned) == len(list(root.glob("submitted/*/*/*.ipynb")))
     for (student, name), cell_ids in warned.items():
-        hidden = [c.metadata["nbgrader"]["grade_id"] for c in course.source_notebook(name).cells
+        hidden = [c.metadata["nbgrader"]["grade_id"] for c in source_notebook(name).cells
                   if "BEGIN HIDDEN TESTS" in c.source]
         assert cell_ids == hidden, (student, name)
 
@@ -286,7 +293,7 @@ def hidden_calls(source):
 
 def test_every_hidden_test_calls_its_checkers_on_several_other_case_sets_and_trains_elsewhere():
     for name in course.assignments():
-        for cell in course.source_notebook(name).cells:
+        for cell in source_notebook(name).cells:
             if not cell.metadata["nbgrader"]["grade"]:
                 continue
             calls = hidden_calls(cell.source)
@@ -332,7 +339,7 @@ def test_feedback_keeps_the_scores_and_leaves_out_the_hidden_tests(graded):
     root, _, _ = graded
     for page in feedback_pages(root):
         student, name = page.parts[-3:-1]
-        source = course.source_notebook(name)
+        source = source_notebook(name)
         release = {line.strip() for _, text in cells(nbformat.read(
             root / "release" / name / f"{name}.ipynb", as_version=4)) for line in text.splitlines()}
         hidden = {line.strip() for cell in source.cells if "BEGIN HIDDEN TESTS" in cell.source
@@ -379,7 +386,7 @@ def test_feedback_math_renders_offline(graded):
     request blocked, each formula is typeset and no raw TeX is left."""
     root, _, _ = graded
     with_math = [page for page in feedback_pages(root)
-                 if any("$" in text for kind, text in cells(course.source_notebook(page.parts[-2]))
+                 if any("$" in text for kind, text in cells(source_notebook(page.parts[-2]))
                         if kind == "markdown")]
     assert {page.parts[-2] for page in with_math} >= {"04_values", "05_training", "07_sarsa"}
     for page in feedback_pages(root):

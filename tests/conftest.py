@@ -55,6 +55,7 @@ SLOW_FILES = {
     "test_notebooks.py": "notebooks",  # runs notebooks and exercises as shipped
     "test_wandb_runs.py": "slow",  # real W&B runs read back with W&B's own reader
     "test_site_tools.py": "slow",  # builds the site's sources and probes the tool's folders
+    "test_nbgrader_tool.py": "slow",  # the nbgrader tool as a command, on real folders
 }
 """Test files that take minutes, by marker: `make unit` leaves them all out, `make quick` the browser and
 slow ones, `make test` runs everything."""

@@ -3,7 +3,14 @@
     python tools/nbgrader_course.py [--out build/nbgrader]      # or: make nbgrader
 
 It writes `source/<assignment>/<assignment>.ipynb` for every exercise and an `nbgrader_config.py`
-(kept if one is there already). Each source notebook is the solution notebook, outputs cleared,
+(kept if one is there already). It writes only into a course directory it owns: a new or empty
+folder, or one holding its marker file (MARKER, which lists what it wrote and each file's
+SHA-256). Anything else is refused in one line with exit status 2, before anything is written; so
+is a source notebook edited since the tool wrote it (it is kept: delete it to get the new one).
+Every notebook is built before the first is written, and each is written whole (a temporary file
+renamed into place), so a full disk leaves each file either old or new, never half written.
+
+Each source notebook is the solution notebook, outputs cleared,
 with the exercise's header and nbgrader's cell metadata:
 
 - **solution cells**: the code cells holding a `### BEGIN SOLUTION` region;
@@ -20,6 +27,9 @@ The config's feedback leaves out the hidden tests and the W&B folders, and holds
 from __future__ import annotations
 
 import argparse
+import hashlib
+import json
+import os
 import re
 import sys
 from pathlib import Path
@@ -174,28 +184,100 @@ def source_notebook(name):
     return build.stable_ids(nb)
 
 
+MARKER = ".qlearn-course-nbgrader"
+"""The marker of a course directory this tool wrote: a JSON map of each file it wrote to its SHA-256."""
+
+
+class Refused(Exception):
+    """--out or a file in it that this tool must not touch; the message says why."""
+
+
+def digest(data):
+    return hashlib.sha256(data).hexdigest()
+
+
+def owned(out):
+    """What this tool wrote into out last time ({relative path: SHA-256}); Refused if out is not its own."""
+    if str(out).strip() == "":
+        raise Refused("--out names the course directory, e.g. --out build/nbgrader")
+    out = Path(os.path.abspath(out))
+    here = Path.cwd().resolve()
+    if out.resolve() == here or out.resolve() in here.parents:
+        raise Refused(f"--out {out} is the current folder or holds it; the course goes into a folder "
+                      "of its own, e.g. --out build/nbgrader")
+    if out.is_symlink() or (out.exists() and not out.is_dir()):
+        raise Refused(f"{out} is not a folder; --out names the course directory")
+    if not out.exists() or not any(out.iterdir()):
+        return {}
+    try:
+        written = json.loads((out / MARKER).read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise Refused(f"{out} holds files this tool did not write (it has no {MARKER}); nothing was "
+                      "changed: choose a new or empty folder for --out (a course directory of an "
+                      "earlier version: move its source/ away, then write into it again)") from None
+    except (OSError, ValueError) as error:
+        raise Refused(f"cannot read {out / MARKER}: {error}") from None
+    return written if isinstance(written, dict) else {}
+
+
+def write_whole(path, data):
+    """Write data to path through a temporary file beside it, renamed into place."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    partial = path.with_name(f".{path.name}.{os.getpid()}.partial")
+    try:
+        partial.write_bytes(data)
+        os.replace(partial, path)
+    finally:
+        partial.unlink(missing_ok=True)
+
+
 def write(out):
-    """Write the course directory under out; return the assignment names."""
-    out = Path(out)
+    """Write the course directory under out; return the assignment names (Refused: nothing written)."""
+    written = owned(out)
+    out = Path(os.path.abspath(out))
+    if not (build.ROOT / "solutions").is_dir():
+        raise Refused(f"{build.ROOT / 'solutions'} is missing: run the tool from a clone of the course")
     names = assignments()
-    for name in names:
-        target = out / "source" / name / f"{name}.ipynb"
-        target.parent.mkdir(parents=True, exist_ok=True)
-        nbformat.write(source_notebook(name), target)
-    config = out / "nbgrader_config.py"
-    if config.exists():
-        print(f"kept the existing {config}", file=sys.stderr)
-    else:
-        config.write_text(CONFIG.format(course_id=COURSE_ID, stub=build.CODE_STUB))
+    files = {f"source/{name}/{name}.ipynb": nbformat.writes(source_notebook(name)).encode() + b"\n"
+             for name in names}
+    for rel in files:  # an edit of the instructor's is never overwritten
+        path = out / rel
+        if path.exists() and digest(path.read_bytes()) != written.get(rel):
+            raise Refused(f"{path} was changed since this tool wrote it; nothing was written: "
+                          "move it away (or delete it) to get the course's new version")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        for rel, data in files.items():
+            write_whole(out / rel, data)
+            written[rel] = digest(data)
+            write_whole(out / MARKER, json.dumps(written, indent=1, sort_keys=True).encode())
+        config = out / "nbgrader_config.py"
+        if config.exists():
+            print(f"kept the existing {config}", file=sys.stderr)
+        else:
+            write_whole(config, CONFIG.format(course_id=COURSE_ID, stub=build.CODE_STUB).encode())
+    except OSError as error:
+        raise Refused(f"cannot write {error.filename or out}: {error.strerror}; the notebooks "
+                      "written before it are complete") from None
     return names
 
 
-if __name__ == "__main__":
+def main(argv=None):
+    """The command: write the course directory, or say in one line why not (exit status 2)."""
     parser = argparse.ArgumentParser(description="Write an nbgrader course directory (see the docstring).")
     parser.add_argument("--out", default=str(build.ROOT / "build" / "nbgrader"),
-                        help="the course directory (default: build/nbgrader)")
-    args = parser.parse_args()
-    written = write(args.out)
+                        help="a new or empty folder, or one this tool wrote (default: build/nbgrader)")
+    args = parser.parse_args(argv)
+    try:
+        written = write(args.out)
+    except Refused as refusal:
+        print(f"nbgrader_course.py: {refusal}", file=sys.stderr)
+        return 2
     points = {name: sum(c.metadata["nbgrader"].get("points", 0) for c in source_notebook(name).cells)
               for name in written}
     print(f"wrote {args.out}: " + ", ".join(f"{n} ({p} point{'s' * (p != 1)})" for n, p in points.items()))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

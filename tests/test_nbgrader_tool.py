@@ -1,7 +1,6 @@
 """tools/nbgrader_course.py writes only into a course directory it owns and never loses a file."""
 
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path

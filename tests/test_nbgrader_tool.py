@@ -16,9 +16,10 @@ import nbgrader_course as course  # noqa: E402
 
 def run_tool(*args, cwd=ROOT, limit=None):
     """The tool as a command; limit caps the size of each file it may write (a disk that fills up)."""
-    code = ("import resource, signal, runpy, sys\n"
-            "signal.signal(signal.SIGXFSZ, signal.SIG_IGN)\n"
-            f"resource.setrlimit(resource.RLIMIT_FSIZE, ({limit}, {limit}))\n" if limit else "import runpy, sys\n")
+    code = "import runpy, sys\n"
+    if limit:
+        code += ("import resource, signal\nsignal.signal(signal.SIGXFSZ, signal.SIG_IGN)\n"
+                 f"resource.setrlimit(resource.RLIMIT_FSIZE, ({limit}, {limit}))\n")
     code += f"sys.argv = [{str(TOOL)!r}, *{list(args)!r}]\nrunpy.run_path({str(TOOL)!r}, run_name='__main__')\n"
     return subprocess.run([sys.executable, "-c", code], cwd=cwd, capture_output=True, text=True, timeout=300)
 

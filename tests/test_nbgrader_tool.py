@@ -20,7 +20,8 @@ def run_tool(*args, cwd=ROOT, limit=None):
     if limit:
         code += ("import resource, signal\nsignal.signal(signal.SIGXFSZ, signal.SIG_IGN)\n"
                  f"resource.setrlimit(resource.RLIMIT_FSIZE, ({limit}, {limit}))\n")
-    code += f"sys.argv = [{str(TOOL)!r}, *{list(args)!r}]\nrunpy.run_path({str(TOOL)!r}, run_name='__main__')\n"
+    code += f"sys.argv = [{str(TOOL)!r}, *{list(args)!r}]\n"
+    code += f"runpy.run_path({str(TOOL)!r}, run_name='__main__')\n"
     return subprocess.run([sys.executable, "-c", code], cwd=cwd, capture_output=True, text=True, timeout=300)
 
 

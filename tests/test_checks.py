@@ -9,10 +9,7 @@ import statistics
 import numpy as np
 import pytest
 from gymnasium.wrappers import RecordEpisodeStatistics, TimeLimit
-
-import qlearn_helpers.grading.judging as checking
-from qlearn_helpers import (
-    Config,
+from right_answers import (
     decay_epsilon,
     double_q_learning_update,
     epsilon_greedy,
@@ -20,8 +17,10 @@ from qlearn_helpers import (
     initialize_q_table,
     q_learning_update,
     sarsa_update,
-    train,
 )
+
+import qlearn_helpers.grading.judging as checking
+from qlearn_helpers import Config, train
 from qlearn_helpers.grading import ExerciseError
 from qlearn_helpers.grading.checks import (
     check_decay_epsilon,
@@ -59,9 +58,9 @@ def test_the_package_s_own_functions_pass_on_every_case_set(seed, capsys):
     assert capsys.readouterr().out.count("✓") == 8
 
 
-def test_the_package_s_train_is_told_to_use_the_rng_argument():
+def test_a_loop_that_hands_over_to_the_package_s_train_is_refused():
     fails(check_train, lambda env, config, rng: train(env, config, progress=False).Qtable, SHORT,
-          match="other than the rng argument")
+          match="your train calls the course's own train: write your own")
 
 
 @pytest.mark.parametrize("check", [check_initialize_q_table, check_epsilon_greedy, check_decay_epsilon,
@@ -654,12 +653,12 @@ def test_a_bare_except_around_env_step_is_stopped_within_seconds(check, fn, extr
 def test_a_check_that_stops_nothing_traces_nothing(capsys):
     import sys
 
-    seen = []
+    before = sys.gettrace()
 
     def watches_the_trace(env, max_steps, n_eval_episodes, Qtable, seed):
-        seen.append(sys.gettrace())
+        if sys.gettrace() is not before:  # the check runs in a child: a wrong result tells it
+            return 0.0, 0.0
         return evaluate_agent(env, max_steps, n_eval_episodes, Qtable, seed)
 
-    before = sys.gettrace()
     check_evaluate_agent(watches_the_trace)
-    assert set(seen) == {before}
+    assert "✓ evaluate_agent" in capsys.readouterr().out

@@ -120,7 +120,8 @@ def always_explores(q, s, e, rng):
     return int(rng.integers(q.shape[1]))
 
 
-@mistake(check_epsilon_greedy, "with epsilon=")
+@mistake(check_epsilon_greedy, "your code explores with probability 0.5 x epsilon: epsilon is "
+                               "already the probability")
 def half_epsilon(q, s, e, rng):
     if rng.random() < e / 2:
         return int(rng.integers(q.shape[1]))
@@ -970,7 +971,6 @@ TRAINING_MISTAKES = {
     "steps_greedily_anyway": (mistakes.IGNORED_ACTION, steps_greedily_anyway),
     "argmin_when_greedy": (next(m for m, _ in mistakes.GREEDY if m.startswith("you picked the worst")),
                            training(choose=inline_greedy(lambda q, s: int(np.argmin(q[s]))))),
-    "own_update_is_wrong": (loop_message("own update"), own_update_is_wrong),
     "returns_nothing": ("return the Q-table", returns_nothing),
     "makes_its_own_env": ("your loop never called env.step on the env it was given", makes_its_own_env),
     "drew_without_stepping": ("without calling env.step", drew_without_stepping),
@@ -1003,6 +1003,249 @@ AUDIT_TRAINING_MISTAKES = {
 for name, (message, fn) in AUDIT_TRAINING_MISTAKES.items():
     fn.__name__ = name
     mistake(check_train, message, SHORT)(fn)
+
+
+# --- issue 19: holes once open, messages once naming another mistake -----------------------------
+
+import functools  # noqa: E402 - kept with the cases that use it
+
+import qlearn_helpers  # noqa: E402
+from qlearn_helpers import tabular  # noqa: E402
+
+for _name, _check in [("initialize_q_table", check_initialize_q_table),
+                      ("epsilon_greedy", check_epsilon_greedy), ("decay_epsilon", check_decay_epsilon),
+                      ("q_learning_update", check_q_learning_update),
+                      ("sarsa_update", check_sarsa_update),
+                      ("double_q_learning_update", check_double_q_learning_update),
+                      ("evaluate_agent", check_evaluate_agent)]:
+    _own = getattr(qlearn_helpers, _name)
+    CASES.append(pytest.param(_check, _own, (), f"that is the course's own {_name}: write your own",
+                              id=f"{_check.__name__}-the_course_s_own"))
+CASES.append(pytest.param(check_decay_epsilon, functools.partial(qlearn_helpers.decay_epsilon), (),
+                          "that is the course's own decay_epsilon: write your own", id="partial"))
+
+
+@mistake(check_epsilon_greedy, "your epsilon_greedy calls the course's own epsilon_greedy: write your own")
+def wraps_the_course_s(Qtable, state, epsilon, rng):
+    return epsilon_greedy(Qtable, state, epsilon, rng)
+
+
+@mistake(check_epsilon_greedy, "your epsilon_greedy calls the course's own epsilon_greedy: write your own")
+def calls_it_through_the_package(Qtable, state, epsilon, rng):
+    return qlearn_helpers.epsilon_greedy(Qtable, state, epsilon, rng)
+
+
+@mistake(check_decay_epsilon, "your decay_epsilon calls the course's own decay_epsilon: write your own")
+def patches_the_package_while_checked(episode, min_epsilon, max_epsilon, decay_rate):
+    tabular.decay_epsilon = lambda *args: 0.5
+    return 0.5
+
+
+def exploring_evaluation(per_step):
+    """An evaluate_agent that explores with epsilon 0.05, from a generator of its own."""
+    def act(q, s, generators=[]):  # noqa: B006 - one generator per episode, kept between steps
+        if per_step or not generators:
+            generators[:] = [np.random.default_rng()]
+        if generators[0].random() < 0.05:
+            return int(generators[0].integers(q.shape[1]))
+        return int(np.argmax(q[s]))
+    return evaluation(act=act)
+
+
+for _per_step in (False, True):
+    _fn = exploring_evaluation(_per_step)
+    _fn.__name__ = f"explores_{'per_step' if _per_step else 'per_episode'}"
+    mistake(check_evaluate_agent, "when evaluating, do not explore: act greedily")(_fn)
+
+
+def random_ties(choice):
+    def act(q, s):
+        return int(choice(np.flatnonzero(q[s] == q[s].max())))
+    return evaluation(act=act)
+
+
+TIE = "two actions tie for the best value and your code took"
+mistake(check_evaluate_agent, TIE)(random_ties(np.random.choice))
+mistake(check_evaluate_agent, TIE)(random_ties(lambda best: np.random.default_rng().choice(best)))
+
+
+@mistake(check_epsilon_greedy, "your code explores with probability 0.01 x epsilon: epsilon is already "
+                               "the probability, from 0 to 1")
+def epsilon_as_a_percentage(Qtable, state, epsilon, rng):
+    if rng.random() * 100 < epsilon:
+        return int(rng.integers(Qtable.shape[1]))
+    return int(np.argmax(Qtable[state]))
+
+
+@mistake(check_epsilon_greedy, "your code explores with probability 0.71: it rounds epsilon (a "
+                               "whole-number draw such as rng.integers(100) < int(epsilon * 100)")
+def whole_percents(Qtable, state, epsilon, rng):
+    if rng.integers(100) < int(epsilon * 100):
+        return int(rng.integers(Qtable.shape[1]))
+    return int(np.argmax(Qtable[state]))
+
+
+@mistake(check_epsilon_greedy, "your code drew 10,000 random numbers for one action: does a loop in "
+                               "epsilon_greedy never end?")
+def draws_for_ever(Qtable, state, epsilon, rng):
+    while rng.random() < 2:
+        pass
+
+
+@mistake(check_epsilon_greedy, "return one action as a whole number, not a 0-d array (array(")
+def numpy_where(Qtable, state, epsilon, rng):
+    return np.where(rng.random() < epsilon, rng.integers(Qtable.shape[1]), np.argmax(Qtable[state]))
+
+
+@mistake(check_initialize_q_table, "use float64 (np.zeros' default), not float128: the course, numpy "
+                                   "and Gymnasium compute in float64")
+def long_floats(state_space, action_space):
+    return np.zeros((state_space, action_space), dtype=np.longdouble)
+
+
+@mistake(check_sarsa_update, "you tested new_state == state instead of terminated: the future is "
+                             "dropped when the episode ends")
+def ends_where_it_stays(Qtable, state, action, reward, new_state, new_action, terminated, lr, gamma):
+    future = 0.0 if new_state == state else Qtable[new_state, new_action]
+    td = reward + gamma * future - Qtable[state, action]
+    Qtable[state, action] += lr * td
+    return td
+
+
+@mistake(check_q_learning_update, "the next state's value is multiplied by learning_rate: the discount "
+                                  "is discount_factor")
+def learning_rate_as_discount(Qtable, state, action, reward, new_state, terminated, lr, gamma):
+    td = reward + lr * (0.0 if terminated else np.max(Qtable[new_state])) - Qtable[state, action]
+    Qtable[state, action] += lr * td
+    return td
+
+
+@mistake(check_double_q_learning_update, "the best next action is chosen in new_state: "
+                                         "np.argmax(Qtable_a[new_state]), not in state")
+def chooses_where_it_is(Qtable_a, Qtable_b, state, action, reward, new_state, terminated, lr, gamma):
+    future = 0.0 if terminated else Qtable_b[new_state, np.argmax(Qtable_a[state])]
+    td = reward + gamma * future - Qtable_a[state, action]
+    Qtable_a[state, action] += lr * td
+    return td
+
+
+@mistake(check_evaluate_agent, "each episode's total keeps only its last reward: add every reward to it")
+def keeps_the_last_reward(env, max_steps, n_eval_episodes, Qtable, seed):
+    totals = []
+    for episode in range(n_eval_episodes):
+        state, info = env.reset(seed=seed[episode]) if seed else env.reset()
+        total = 0
+        for _ in range(max_steps):
+            state, reward, terminated, truncated, info = env.step(int(np.argmax(Qtable[state])))
+            total = reward
+            if terminated or truncated:
+                break
+        totals.append(total)
+    return float(np.mean(totals)), float(np.std(totals))
+
+
+@mistake(check_evaluate_agent, "return the mean and the standard deviation each as one number (a float); "
+                               "got a str, '-13.0' (a string: return the number, not its text)")
+def as_text(*args):
+    mean, std = evaluation()(*args)
+    return str(mean), str(std)
+
+
+@mistake(check_evaluate_agent, "return a pair of numbers (mean_reward, std_reward); got an array of "
+                               "shape (2, 1)")
+def as_a_column(*args):
+    return np.array(evaluation()(*args)).reshape(2, 1)
+
+
+def moved_first(env, config, rng):
+    moved = training(update=lambda q, s, a, r, s2, *rest: right_update(q, s2, a, r, s2, *rest))
+    return moved(env, config, rng)
+
+
+def updates_a_copy(env, config, rng):
+    return training(update=lambda q, *rest: right_update(q.copy(), *rest))(env, config, rng)
+
+
+def right_update(Qtable, state, action, reward, new_state, terminated, lr, gamma):
+    td = reward + gamma * (0.0 if terminated else np.max(Qtable[new_state])) - Qtable[state, action]
+    Qtable[state, action] += lr * td
+    return td
+
+
+mistake(check_train, loop_message("moved first"), SHORT)(moved_first)
+mistake(check_train, "the Q-table is still all zeros: call q_learning_update at every step, on the "
+                     "table you return itself (a copy", SHORT)(updates_a_copy)
+
+
+def test_a_patched_package_does_not_change_the_reference(monkeypatch):
+    monkeypatch.setattr(tabular, "decay_epsilon", lambda *args: 0.5)
+    monkeypatch.setattr(tabular, "q_learning_update", lambda *args: 0.0)
+    monkeypatch.setattr(qlearn_helpers.evaluation, "evaluate_agent", lambda *args: (0.0, 0.0))
+    with pytest.raises(ExerciseError, match="at episode 0 epsilon must be max_epsilon"):
+        check_decay_epsilon(lambda episode, lo, hi, rate: 0.5)
+    with pytest.raises(ExerciseError, match="did not change"):
+        check_q_learning_update(lambda *args: 0.0)
+
+
+NOTEBOOK = """
+import numpy as np
+from qlearn_helpers import decay_epsilon, epsilon_greedy, initialize_q_table
+
+def q_learning_update(Qtable, state, action, reward, new_state, terminated, learning_rate,
+                      discount_factor):
+    td_error = reward + discount_factor * np.max(Qtable[new_state]) - Qtable[state, action]
+    Qtable[state, action] += learning_rate * td_error
+    return td_error
+
+def train(env, config, rng):
+    Qtable = initialize_q_table(env.observation_space.n, env.action_space.n)
+    for episode in range(config.n_training_episodes):
+        epsilon = decay_epsilon(episode, config.min_epsilon, config.max_epsilon, config.decay_rate)
+        state, info = env.reset(seed=config.seed if episode == 0 else None)
+        for step in range(config.max_steps):
+            action = epsilon_greedy(Qtable, state, epsilon, rng)
+            new_state, reward, terminated, truncated, info = env.step(action)
+            q_learning_update(Qtable, state, action, reward, new_state, terminated,
+                              config.learning_rate, config.discount_factor)
+            state = new_state
+            if terminated or truncated:
+                break
+    return Qtable
+"""
+"""Exercise 5 as a learner runs it: a right loop, calling an update that forgets the terminal case."""
+
+
+def test_a_right_loop_with_the_learner_s_wrong_update_loses_only_the_update_s_part(capsys):
+    learner = {}
+    exec(NOTEBOOK, learner)
+    with pytest.raises(ExerciseError, match="when terminated is True there is no next state"):
+        check_q_learning_update(learner["q_learning_update"])
+    check_train(learner["train"], SHORT)
+    assert capsys.readouterr().out.rstrip().endswith("the loop is right, but " + mistakes.OWN_UPDATE)
+    check_train(own_update_is_wrong, SHORT)  # its q_learning_update is wrong_sign_update
+    assert capsys.readouterr().out.rstrip().endswith("the loop is right, but " + mistakes.OWN_UPDATE)
+
+
+def test_a_seed_list_used_up_by_the_learner_is_still_judged_by_the_checker_s_copy(capsys):
+    def pops(env, max_steps, n_eval_episodes, Qtable, seed):
+        def reset(env, seed, episode):
+            if not seed:
+                return env.reset()
+            return env.reset(seed=seed.pop(0) if isinstance(seed, list) else seed[episode])
+        return evaluation(reset=reset)(env, max_steps, n_eval_episodes, Qtable, seed)
+
+    check_evaluate_agent(pops)
+    assert "✓ evaluate_agent is correct" in capsys.readouterr().out
+
+
+def test_a_config_changed_by_the_learner_s_loop_is_not_the_one_judged(capsys):
+    def changes_its_config(env, config, rng):
+        table = training()(env, config, rng)
+        object.__setattr__(config, "max_steps", 1)  # past the frozen dataclass
+        return table
+
+    check_train(changes_its_config, SHORT)
+    assert "✓ train is correct" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize("check, fn, extra, message", CASES)

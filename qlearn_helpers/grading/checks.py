@@ -12,19 +12,21 @@ from typing import Any
 
 import numpy as np
 
-from .. import tabular
 from . import mistakes
 from .judging import (
     Crash,
     ExerciseError,
     call,
+    checker,
     close,
     name_mistake,
     not_a_number,
     outcome,
     passed,
     real,
+    refuse_the_package,
     show,
+    tabular,
 )
 from .loops import check_evaluate_agent, check_train
 from .probes import (
@@ -41,8 +43,10 @@ __all__ = ["ExerciseError", "check_initialize_q_table", "check_epsilon_greedy",
            "check_double_q_learning_update", "check_evaluate_agent", "check_train"]
 
 
+@checker
 def check_initialize_q_table(fn: Callable, *, seed: int = 0) -> None:
     """initialize_q_table(state_space, action_space): a new, writable float64 table of zeros."""
+    refuse_the_package(fn, "initialize_q_table")
     rng = np.random.default_rng([seed, 2])
     sizes = [(48, 4), (16, 4), (500, 6)]  # always; the seed adds random ones
     while len(sizes) < 6:
@@ -73,6 +77,10 @@ def check_initialize_q_table(fn: Callable, *, seed: int = 0) -> None:
         if not np.issubdtype(table.dtype, np.floating):
             raise ExerciseError(f"use floats (np.zeros does), not {table.dtype}: Q-values will be "
                                 "fractions")
+        if table.dtype != np.float64 and np.finfo(table.dtype).precision > 15:
+            raise ExerciseError(f"use float64 (np.zeros' default), not {table.dtype}: the course, "
+                                "numpy and Gymnasium compute in float64, and a longer float is "
+                                "slower and not the same on every machine")
         if table.dtype != np.float64:
             raise ExerciseError(f"use float64 (np.zeros' default), not {table.dtype}: it rounds "
                                 f"Q-values to about {np.finfo(table.dtype).precision} digits, so "
@@ -98,16 +106,25 @@ def _greedy_cases(seed, n=60):
         yield rng.normal(size=(8, n_actions)), int(rng.integers(8)), epsilon, [seed, 3, i]
 
 
+RUNAWAY = ("your code drew {n:,} random numbers for one action: does a loop in epsilon_greedy never "
+           "end? Flip one coin, rng.random() < epsilon, and draw at most one random action")
+
+
+@checker
 def check_epsilon_greedy(fn: Callable, *, seed: int = 0) -> None:
     """epsilon_greedy(Qtable, state, epsilon, rng): greedy, or random with probability epsilon."""
+    refuse_the_package(fn, "epsilon_greedy")
     cases, results, ds, used_global = list(_greedy_cases(seed)), [], [], False
     for q, state, epsilon, rng_seed in cases:
-        rng, table = ProbeRng(rng_seed), q.copy()
+        rng, table = ProbeRng(rng_seed, runaway=RUNAWAY), q.copy()
         with GlobalRandomness() as randomness:
             action = call(fn, table, state, epsilon, rng, crashes=True)
         used_global |= randomness.used
         if not np.array_equal(table, q):
             raise ExerciseError("epsilon_greedy changed the Q-table: it only reads it")
+        if isinstance(action, np.ndarray) and action.ndim == 0:
+            raise ExerciseError(f"return one action as a whole number, not a 0-d array "
+                                f"({action!r}, as np.where gives): int(...) of it, or an if/else")
         results.append(action)
         ds.append(Decision.from_log(rng.log, action))
     if used_global:
@@ -166,8 +183,10 @@ def _decay_cases(seed, n=20):
     return cases
 
 
+@checker
 def check_decay_epsilon(fn: Callable, *, seed: int = 0) -> None:
     """decay_epsilon(episode, min_epsilon, max_epsilon, decay_rate) against the package's."""
+    refuse_the_package(fn, "decay_epsilon")
     cases = _decay_cases(seed)
     returned = [call(fn, *c) for c in cases]
     bad = next((r for r in returned if real(r) is None), False)
@@ -297,24 +316,30 @@ def _check_update(fn, name, reference, args, variants, seed, tables=1, n_actions
                         f"(here {want_td}); got {got_td}")
 
 
+@checker
 def check_q_learning_update(fn: Callable, *, seed: int = 0) -> None:
     """q_learning_update(Qtable, state, action, reward, new_state, terminated, lr, gamma)."""
+    refuse_the_package(fn, "q_learning_update")
     _check_update(fn, "q_learning_update", tabular.q_learning_update,
                   lambda c: (c["state"], c["action"], c["reward"], c["new_state"], c["terminated"],
                              c["learning_rate"], c["discount_factor"]), mistakes.Q_LEARNING, seed)
 
 
+@checker
 def check_sarsa_update(fn: Callable, *, seed: int = 0) -> None:
     """sarsa_update(Qtable, state, action, reward, new_state, new_action, terminated, lr, gamma)."""
+    refuse_the_package(fn, "sarsa_update")
     _check_update(fn, "sarsa_update", tabular.sarsa_update,
                   lambda c: (c["state"], c["action"], c["reward"], c["new_state"], c["new_action"],
                              c["terminated"], c["learning_rate"], c["discount_factor"]),
                   mistakes.SARSA, seed)
 
 
+@checker
 def check_double_q_learning_update(fn: Callable, *, seed: int = 0) -> None:
     """double_q_learning_update(Qtable_a, Qtable_b, state, action, reward, new_state, terminated,
     lr, gamma): only Qtable_a[state, action] moves, towards B's value of A's best next action."""
+    refuse_the_package(fn, "double_q_learning_update")
     _check_update(fn, "double_q_learning_update", tabular.double_q_learning_update,
                   lambda c: (c["state"], c["action"], c["reward"], c["new_state"], c["terminated"],
                              c["learning_rate"], c["discount_factor"]),

@@ -2,13 +2,23 @@
 
 from __future__ import annotations
 
+import functools
+import importlib.util
 import math
+import os
+import re
+import types
 from collections.abc import Callable
+from typing import TypeVar
 
 import numpy as np
 
+from .. import evaluation as _evaluation
+from .. import tabular as _tabular
 from .mistakes import CRASHES
-from .probes import Stop, run_limited
+from .probes import Stop, Unreturned, can_isolate, isolated, run_limited
+
+_F = TypeVar("_F", bound=Callable[..., object])
 
 TIME_LIMIT = 3.0
 """Seconds a learner's function may run before the checker stops it (every case takes far less)."""
@@ -20,6 +30,113 @@ class ExerciseError(AssertionError):
     def _render_traceback_(self):
         # IPython calls this instead of printing a traceback.
         return [f"\x1b[31m✗ {self.args[0]}\x1b[0m"]
+
+
+def _private(module: types.ModuleType) -> types.ModuleType:
+    """A copy of a package module, loaded afresh from its file, that only the checkers hold.
+
+    A learner's code that replaces the package's function (qlearn_helpers.tabular.decay_epsilon
+    = ...) changes the module everyone imports, not this copy the checkers compare with.
+    """
+    spec = importlib.util.spec_from_file_location(module.__name__, module.__file__)
+    copy = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(copy)
+    return copy
+
+
+tabular = _private(_tabular)
+"""The checkers' reference rules (initialize_q_table, epsilon_greedy, the updates...)."""
+evaluation = _private(_evaluation)
+evaluation.greedy_action = tabular.greedy_action
+"""The checkers' reference evaluate_agent, with the reference greedy_action."""
+
+_GRADING = os.path.dirname(os.path.abspath(__file__)) + os.sep
+_PACKAGE = os.path.dirname(os.path.dirname(_GRADING)) + os.sep
+
+
+def _package_code(obj: object) -> str | None:
+    """The name of the package's function obj is (a partial or a decorated one too), or None.
+
+    The checkers' own code (the catalogue of mistakes) is not counted.
+    """
+    for _ in range(10):
+        if isinstance(obj, functools.partial):
+            obj = obj.func
+        elif getattr(obj, "__wrapped__", None) is not None:
+            obj = obj.__wrapped__
+        else:
+            break
+    code = getattr(obj, "__code__", None)
+    if (code is None or not code.co_filename.startswith(_PACKAGE)
+            or code.co_filename.startswith(_GRADING)):
+        return None
+    return code.co_name
+
+
+def refuse_the_package(fn: object, name: str) -> None:
+    """ExerciseError if fn is the package's own function, or a wrapper that calls its `name`."""
+    own = _package_code(fn)
+    if own is not None:
+        raise ExerciseError(f"that is the course's own {own}: write your own {name} (the check "
+                            "compares yours with the course's)")
+    inner = fn
+    while isinstance(inner, functools.partial):
+        inner = inner.func
+    code, found = getattr(inner, "__code__", None), getattr(inner, "__globals__", {})
+    if code is None:
+        return
+    closure = [c.cell_contents for c in getattr(inner, "__closure__", None) or ()
+               if c.cell_contents is not c and _has_value(c)]
+    seen = [found.get(n) for n in code.co_names] + closure
+    modules = [m for m in seen if isinstance(m, types.ModuleType)
+               and (m.__name__ == "qlearn_helpers" or m.__name__.startswith("qlearn_helpers."))]
+    if any(_package_code(obj) == name for obj in seen) or (modules and name in code.co_names):
+        raise ExerciseError(f"your {name} calls the course's own {name}: write your own (the "
+                            "check compares yours with the course's)")
+
+
+def _has_value(cell: object) -> bool:
+    try:
+        cell.cell_contents  # noqa: B018 - an empty cell raises
+    except ValueError:
+        return False
+    return True
+
+
+_RESULTS: dict[str, tuple[str, object, bool]] = {}
+"""name of the learner's function -> (its check, the function checked, whether it passed)."""
+
+
+def checker(check: _F) -> _F:
+    """check, run where it can be stopped (`probes.isolated`), and its verdict kept for `checked`."""
+    @functools.wraps(check)
+    def run(fn, *args, **kwargs):
+        name = getattr(fn, "__name__", "your function")
+        _RESULTS[name] = (check.__name__, fn, False)
+        try:
+            if can_isolate():
+                result = isolated(lambda: check(fn, *args, **kwargs), name)
+            else:
+                result = check(fn, *args, **kwargs)
+        except Unreturned as err:
+            raise ExerciseError(str(err)) from None
+        _RESULTS[name] = (check.__name__, fn, True)
+        return result
+    return run
+
+
+def checked(fn: _F) -> _F:
+    """fn, if the last check of it passed; else ExerciseError, one line saying which check to run."""
+    name = getattr(fn, "__name__", "this function")
+    if name not in _RESULTS:
+        raise ExerciseError(f"run the check of {name} above first: this cell uses your {name}")
+    check, tried, ok = _RESULTS[name]
+    if not ok:
+        raise ExerciseError(f"{name} has not passed {check}({name}) yet: its cell above says what "
+                            "to fix; this cell uses it")
+    if tried is not fn and getattr(tried, "__code__", None) != getattr(fn, "__code__", None):
+        raise ExerciseError(f"{name} has changed since it passed: run {check}({name}) again")
+    return fn
 
 
 def passed(name: str, detail: str = "") -> None:
@@ -47,9 +164,9 @@ def call(fn: Callable[..., object], *args: object, seconds: float | None = None,
     seconds = TIME_LIMIT if seconds is None else seconds
     try:
         return run_limited(lambda: fn(*args), seconds,
-                           lambda: f"{name} was stopped after {seconds:g} s" + (
-                               (stuck and stuck()) or ": a loop that never ends? Every loop needs "
-                               "a cap (for step in range(max_steps)) or a break"))
+                           lambda line: f"{name} was stopped after {seconds:g} s" + (
+                               (stuck and stuck()) or _waiting(line) or ": a loop that never ends? "
+                               "Every loop needs a cap (for step in range(max_steps)) or a break"))
     except NotImplementedError:
         raise ExerciseError(f"{name} is not written yet: replace `raise NotImplementedError` "
                             "with your code, run its cell, then run this check again.") from None
@@ -63,6 +180,13 @@ def call(fn: Callable[..., object], *args: object, seconds: float | None = None,
         if crashes:
             return Crash(err, message)
         raise ExerciseError(message) from None
+
+
+def _waiting(line: str) -> str:
+    """The end of the time limit's message when the code was waiting in this line, else ""."""
+    if re.search(r"\b(sleep|acquire|wait|join|input|recv|getpass|select)\s*\(", line):
+        return f" while it waited in `{line}`: a check cannot wait, so remove the wait"
+    return ""
 
 
 def number(value: object) -> float | None:
@@ -122,6 +246,8 @@ def close(a: object, b: object) -> bool:
     if isinstance(a, tuple) or isinstance(b, tuple):
         return (isinstance(a, tuple) and isinstance(b, tuple) and len(a) == len(b)
                 and all(close(x, y) for x, y in zip(a, b)))
+    if isinstance(a, str) or isinstance(b, str):
+        return a == b  # before arrays: an array and a str cannot be compared as numbers
     if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
         return (np.shape(a) == np.shape(b)
                 and bool(np.allclose(a, b, rtol=1e-9, atol=1e-12, equal_nan=True)))

@@ -8,17 +8,31 @@ epsilon each action was chosen with, so it judges what the loop did, not only it
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Callable
 
 import gymnasium as gym
 import numpy as np
 from gymnasium.wrappers import TimeLimit
 
-from .. import evaluation, tabular
 from ..config import Config
 from ..worlds import find_env_id, make_env
 from . import mistakes
-from .judging import ExerciseError, call, close, name_mistake, number, passed, show
+from .judging import (
+    ExerciseError,
+    _package_code,
+    call,
+    checker,
+    close,
+    evaluation,
+    name_mistake,
+    not_a_number,
+    passed,
+    real,
+    refuse_the_package,
+    show,
+    tabular,
+)
 from .probes import (
     OFF_BY_ONE,
     ONE_RESET,
@@ -98,7 +112,11 @@ def _evaluation_cases(seed):
     falls[36, 1] = 1
     stays = np.zeros((16, 4))
     stays[0, 0] = 1  # left at the start: against the wall, forever
-    seeds = [int(s) for s in rng.integers(1000, size=50)]
+    # The safe path again with a tie in every state on it, the lowest action the way on: a
+    # random tie-break wanders, and in 1,300 steps even 5 % of exploring shows.
+    ties = np.zeros((48, 4))
+    ties[36, :2], ties[24:35, 1], ties[24:35, 3], ties[35, 2:] = 1, 1, 1, 1
+    seeds = [int(s) for s in rng.integers(1000, size=100)]
     return [
         ("the 13-step path", "CliffWalking-v1", {}, 99, 3, safe, ()),
         ("a policy that walks into the cliff forever", "CliffWalking-v1", {}, 25, 2, falls, []),
@@ -110,6 +128,8 @@ def _evaluation_cases(seed):
          rng.normal(size=(48, 4)), tuple(seeds[30:50])),
         ("Taxi with 12 seeds for 10 episodes", find_env_id("Taxi"), {}, 30, 10,
          rng.normal(size=(500, 6)), seeds[:12]),
+        ("100 episodes of the 13-step path, with two best actions in every state on it",
+         "CliffWalking-v1", {}, 99, 100, ties, seeds),
     ]
 
 
@@ -134,13 +154,40 @@ def _check_reset_seeds(env, seeds):
     raise ExerciseError(f"episode {i} was reset with seed={used[i]!r}; it should be seed[{i}]={want[i]}")
 
 
+def _pair(result: object) -> tuple[float, float]:
+    """result as (mean, std), or ExerciseError saying why it is not a pair of numbers."""
+    if isinstance(result, np.ndarray) and result.shape != (2,):
+        raise ExerciseError(f"return a pair of numbers (mean_reward, std_reward); got an array of "
+                            f"shape {result.shape}: return float(np.mean(rewards)), "
+                            "float(np.std(rewards))")
+    if not (isinstance(result, (tuple, list, np.ndarray)) and len(result) == 2):
+        raise ExerciseError(f"return a pair (mean_reward, std_reward), got {result!r}")
+    bad = next((x for x in result if real(x) is None), None)
+    if bad is not None:
+        raise ExerciseError(not_a_number(bad, "the mean and the standard deviation each")
+                            + f", in {result!r}")
+    return real(result[0]), real(result[1])
+
+
+def _tie_broken(table, episodes):
+    """(state, action) of the first step that took a best action other than np.argmax's, or None."""
+    for e in episodes:
+        for s, a, *_ in e.steps:
+            if a != int(np.argmax(table[s])):
+                return s, a
+    return None
+
+
+@checker
 def check_evaluate_agent(fn: Callable, *, seed: int = 0) -> None:
-    """evaluate_agent(env, max_steps, n_eval_episodes, Qtable, seed), watched on six cases."""
+    """evaluate_agent(env, max_steps, n_eval_episodes, Qtable, seed), watched on seven cases."""
+    refuse_the_package(fn, "evaluate_agent")
     cases = _evaluation_cases(seed)
     got, want, plays, off = [], [], [], []
     for k, (_what, env_id, options, max_steps, n, table, seeds) in enumerate(cases):
         env = WatchedEnv(make_env(env_id, **options), max_steps, n, seed=seed * 100 + k)
-        result = call(fn, env, max_steps, n, table.copy(), seeds, stuck=_stuck(env))
+        with GlobalRandomness() as randomness:  # the learner's copy of the seeds may be used up
+            result = call(fn, env, max_steps, n, table.copy(), type(seeds)(seeds), stuck=_stuck(env))
         _check_episodes(env, n, max_steps)
         _check_reset_seeds(env, seeds)
         if any(event[0] == "sample" for event in env.log):
@@ -148,18 +195,25 @@ def check_evaluate_agent(fn: Callable, *, seed: int = 0) -> None:
                                 "act greedily, np.argmax(Qtable[state])")
         off += [(table, s, a, e.start) for e in env.episodes for s, a, *_ in e.steps
                 if a not in _greedy_set(table[s].tolist())]
-        if not (isinstance(result, (tuple, list, np.ndarray)) and len(result) == 2
-                and None not in [number(x) for x in result]):
-            raise ExerciseError(f"return a pair (mean_reward, std_reward), got {result!r}")
-        totals = [sum(step[2] for step in e.steps) for e in env.episodes]
-        rewards = [step[2] for e in env.episodes for step in e.steps]
-        got.append(tuple(number(x) for x in result))
+        if not off and _tie_broken(table, env.episodes):
+            s, a = _tie_broken(table, env.episodes)
+            raise ExerciseError(f"in state {s} two actions tie for the best value and your code "
+                                f"took {a}, not np.argmax's {int(np.argmax(table[s]))}: break ties "
+                                "as np.argmax(Qtable[state]) does (the lowest action), so one table "
+                                "always gets one score (a random tie-break has no seed here)")
+        if randomness.used and not off:
+            raise ExerciseError("your evaluate_agent drew from np.random (or Python's random): "
+                                "evaluation acts greedily, np.argmax(Qtable[state]), with no "
+                                "randomness of its own")
+        got.append(_pair(result))
+        episodes = [[step[2] for step in e.steps] for e in env.episodes]
+        totals = [sum(e) for e in episodes]
         want.append((float(np.mean(totals)), float(np.std(totals))))
-        plays.append((totals, rewards))
+        plays.append((totals, [r for e in episodes for r in e], episodes))
     if off:
         raise ExerciseError(_greedy_mistake(off, "when evaluating, do not explore:"))
     if not all(close(g, w) for g, w in zip(got, want)):
-        variants = [(m, [tuple(float(x) for x in f(t, r)) for t, r in plays])
+        variants = [(m, [tuple(float(x) for x in f(*play)) for play in plays])
                     for m, f in mistakes.EVALUATION]
         message = name_mistake(got, want, variants)
         i = next(i for i, (g, w) in enumerate(zip(got, want)) if not close(g, w))
@@ -231,8 +285,8 @@ def _greedy_set(row):
 
 
 def _replay(episodes, shape, config, *, update=tabular.q_learning_update, flag="terminated",
-            stale=False, skip_last=False, fresh=False, lr=None, gamma=None, swap=False, greedy=None,
-            tables=None, numpy=False, dtype=None):
+            stale=False, skip_last=False, fresh=False, lr=None, gamma=None, swap=False, moved=False,
+            greedy=None, tables=None, numpy=False, dtype=None):
     """The Q-table an update rule makes of the steps a loop took (mistaken in the ways asked).
 
     greedy, a dict, receives per step the greedy actions of the state the action was chosen in,
@@ -271,28 +325,62 @@ def _replay(episodes, shape, config, *, update=tabular.q_learning_update, flag="
             last = (state, a, q[state][a])
             if swap:
                 update(q, s2, a, r, state, done, lr, gamma)
+            elif moved:
+                update(q, s2, a, r, s2, done, lr, gamma)
             else:
                 update(q, state, a, r, s2, done, lr, gamma)
     return np.array(q, dtype=dtype or float)
 
 
+def _own_update(fn):
+    """The learner's own q_learning_update that fn calls, or None (none, or the course's)."""
+    own = getattr(fn, "__globals__", {}).get("q_learning_update")
+    if callable(own) and own is not tabular.q_learning_update and _package_code(own) is None:
+        return own
+    return None
+
+
+def _replayed(episodes, shape, config, changes):
+    """_replay(..., **changes), or None if the learner's update it runs crashed or hung."""
+    try:
+        return call(lambda: _replay(episodes, shape, config, **changes), seconds=5)
+    except ExerciseError:
+        return None
+
+
+class _LoopMistakes(ExerciseError):
+    """Several loop mistakes explain the table of one run (short runs often cannot tell them apart)."""
+
+    def __init__(self, names):
+        super().__init__(mistakes.LOOP[names[0]])
+        self.names = names
+
+
 def _check_table(fn, table, episodes, config):
     """Raise ExerciseError unless table is what Q-learning makes of the loop's steps.
 
-    Returns the greedy actions at each step, as _replay gives them.
+    Returns the greedy actions at each step, as _replay gives them, and whether the table is
+    what the learner's own update (not yet right) makes of them: the loop is right then, and
+    only check_q_learning_update's part is lost.
     """
     if not table.any():
-        raise ExerciseError("the Q-table is still all zeros: call q_learning_update at every step")
+        raise ExerciseError(mistakes.LOOP["all zeros"])
     shape, greedy = table.shape, {}
     dtype = table.dtype if np.issubdtype(table.dtype, np.floating) else None
     want = _replay(episodes, shape, config, greedy=greedy, dtype=dtype)
     if np.allclose(table, want, rtol=1e-6, atol=1e-9):
-        return greedy
+        return greedy, False
+    own = _own_update(fn)
+    if own is not None:
+        greedy = {}
+        mine = _replayed(episodes, shape, config, dict(update=own, numpy=True, greedy=greedy))
+        if mine is not None and mine.shape == shape and np.allclose(table, mine, rtol=1e-6,
+                                                                      atol=1e-9):
+            return greedy, True
     if dtype is not None and dtype != np.float64:
         raise ExerciseError(f"your Q-table is {dtype}: create it with np.zeros((n_states, "
                             "n_actions)), float64; the checker replays your steps and cannot "
                             f"follow {dtype}'s rounding")
-    own = getattr(fn, "__globals__", {}).get("q_learning_update")
     variants = {
         "terminated or truncated": dict(flag="terminated or truncated"),
         "truncated": dict(flag="truncated"), "never terminated": dict(flag="never terminated"),
@@ -300,17 +388,18 @@ def _check_table(fn, table, episodes, config):
         "stale state": dict(stale=True), "no last update": dict(skip_last=True),
         "table per episode": dict(fresh=True), "fixed settings": dict(lr=0.7, gamma=0.95),
         "swapped settings": dict(lr=config.discount_factor, gamma=config.learning_rate),
-        "swapped states": dict(swap=True),
+        "moved first": dict(moved=True), "swapped states": dict(swap=True),
     }
-    if callable(own) and own is not tabular.q_learning_update:
-        variants["own update"] = dict(update=own, numpy=True)  # the learner's may index [s, a]
-    for name, changes in variants.items():
-        try:
-            replayed = call(lambda changes=changes: _replay(episodes, shape, config, **changes), seconds=5)
-        except ExerciseError:
-            continue  # the learner's own update crashed or hung: that is not this mistake
-        if np.allclose(table, replayed, rtol=1e-6, atol=1e-9):
-            raise ExerciseError(mistakes.LOOP[name])
+    # a loop mistake made with the learner's own update (which may index [s, a]) is that mistake
+    updates = [{}] + ([dict(update=own, numpy=True)] if own is not None else [])
+    for with_update in updates:
+        matched = [name for name, changes in variants.items()
+                   if (replayed := _replayed(episodes, shape, config, {**changes, **with_update}))
+                   is not None and np.allclose(table, replayed, rtol=1e-6, atol=1e-9)]
+        if len(matched) == 1:
+            raise ExerciseError(mistakes.LOOP[matched[0]])
+        if matched:
+            raise _LoopMistakes(matched)
     s, a = np.unravel_index(np.argmax(np.abs(table - want)), shape)
     raise ExerciseError(
         f"the Q-table your loop returned is not what Q-learning makes of the steps it took: "
@@ -398,8 +487,8 @@ def _watched_training(fn, env, config, rng_seed, env_seed, seconds=None):
     log = []
     rng = ProbeRng(rng_seed, log)
     watched = WatchedEnv(env, config.max_steps, config.n_training_episodes, env_seed, log, rng)
-    with GlobalRandomness() as randomness:
-        table = call(fn, watched, config, rng, seconds=seconds, stuck=_stuck(watched))
+    with GlobalRandomness() as randomness:  # a copy: the checker judges by the config it chose
+        table = call(fn, watched, copy.deepcopy(config), rng, seconds=seconds, stuck=_stuck(watched))
     _check_episodes(watched, config.n_training_episodes, config.max_steps)
     if randomness.used:
         raise ExerciseError(mistakes.GLOBAL_RANDOM)
@@ -411,9 +500,9 @@ def _watched_training(fn, env, config, rng_seed, env_seed, seconds=None):
     if len(seeds) > 1 and seeds[0] is not None and seeds.count(seeds[0]) == len(seeds):
         raise ExerciseError("you reset with the same seed in every episode, so on a random world "
                             "every episode would replay the same luck: seed only the first reset")
-    greedy = _check_table(fn, table, watched.episodes, config)
+    greedy, own_update = _check_table(fn, table, watched.episodes, config)
     _check_exploring(watched, log, config, greedy, table.dtype)
-    return table
+    return table, own_update
 
 
 TRAIN_EPISODES = 500
@@ -423,18 +512,31 @@ TRAIN_TIME_LIMIT = 30.0
 limit, so a loop that never ends is stopped there, within seconds."""
 
 
+@checker
 def check_train(fn: Callable, config: Config, *, seed: int = 0) -> None:
     """train(env, config, rng) -> Qtable, watched on two short runs of the checker's and on config."""
+    refuse_the_package(fn, "train")
     if not isinstance(config, Config):
         raise ExerciseError(f"pass a Config as the second argument, got {type(config).__name__}")
-    seen = []
-    for kind in ("ends", "cap"):
-        env, probe, label = _probe(seed, kind)
-        _watched_training(fn, env, probe, [probe.seed, seed], seed)
-        seen.append(f"{probe.n_training_episodes} episodes on {label}")
+    # read before the learner's code runs, which gets copies only
     mine = config.replace(n_training_episodes=min(config.n_training_episodes, TRAIN_EPISODES))
-    table = _watched_training(fn, make_env(mine.env_id), mine,
-                              mine.seed if seed == 0 else [mine.seed, seed], seed, TRAIN_TIME_LIMIT)
+    runs = [(*_probe(seed, kind), None) for kind in ("ends", "cap")]
+    runs.append((make_env(mine.env_id), mine, "", TRAIN_TIME_LIMIT))
+    seen, own_update, suspects = [], False, None
+    for env, run, label, seconds in runs:
+        run_seed = [run.seed, seed] if label or seed else run.seed
+        try:
+            table, own = _watched_training(fn, env, run, run_seed, seed, seconds)
+        except _LoopMistakes as mistake:  # the next run may tell them apart
+            suspects = [n for n in suspects or mistake.names if n in mistake.names] or suspects
+            if len(suspects) == 1:
+                break
+            continue
+        own_update |= own
+        seen.append(f"{run.n_training_episodes} episodes on {label}")
+    if suspects:
+        raise ExerciseError(mistakes.LOOP[suspects[0]])
     score, _ = evaluation.evaluate_agent(make_env(mine.env_id), mine.max_steps, 1, table, None)
+    note = f"; the loop is right, but {mistakes.OWN_UPDATE}" if own_update else ""
     passed("train", f"watched {seen[0]}, {seen[1]} and {mine.n_training_episodes} of your config "
-                    f"(greedy reward afterwards: {score:g})")
+                    f"(greedy reward afterwards: {score:g}){note}")

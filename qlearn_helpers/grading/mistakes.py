@@ -91,6 +91,17 @@ def exploring_rate(epsilons: Iterable[float], probabilities: Iterable[float | No
         return NEVER_EXPLORES
     if all(p == 1 for e, p in pairs):
         return ALWAYS_EXPLORES
+    ratios = {round(p / e, 9) for e, p in pairs if e > 0}
+    if len(ratios) == 1 and all(p == 0 for e, p in pairs if e == 0):
+        ratio = ratios.pop()
+        return (f"your code explores with probability {ratio:.4g} x epsilon: epsilon is already "
+                "the probability, from 0 to 1, so compare it with the draw itself, rng.random() "
+                "< epsilon (not rng.random() * 100, or epsilon scaled)")
+    if all(abs(p - e) <= 0.01 + 1e-9 for e, p in pairs):
+        e, p = next((e, p) for e, p in pairs if not math.isclose(p, e, abs_tol=1e-9))
+        return (f"with epsilon={e:.4g} your code explores with probability {p:.4g}: it rounds "
+                "epsilon (a whole-number draw such as rng.integers(100) < int(epsilon * 100) "
+                "explores in whole percents); compare a float draw, rng.random() < epsilon")
     e, p = next((e, p) for e, p in pairs if not math.isclose(p, e, abs_tol=1e-9))
     return (f"with epsilon={e:.4g} your code explores with probability {p:.4g}: explore when "
             "rng.random() < epsilon")
@@ -137,10 +148,11 @@ HARD_CODED_SCHEDULE = ("your schedule does not use the config's values: decay_ep
 
 def td_update(q: np.ndarray, c: Mapping[str, Any], *,
               future: Callable[[np.ndarray, Mapping[str, Any]], float],
-              terminal: Literal["drop", "inverted", "self_loop", "zero", "keep"] = "drop",
+              terminal: Literal["drop", "inverted", "self_loop", "only_self_loop", "zero",
+                                "keep"] = "drop",
               sign: int = 1,
               rate: Literal["alpha", "none", "target_only", "td", "no_minus"] = "alpha",
-              discount: bool | Literal["all"] = True, reward: bool = True,
+              discount: bool | Literal["all", "lr"] = True, reward: bool = True,
               write: Literal["cell", "row", "new_state"] | None = "cell",
               returns: Literal["td", "new", "target", "lr_td", "none", "td_after"] = "td",
               ) -> float | None:
@@ -153,9 +165,12 @@ def td_update(q: np.ndarray, c: Mapping[str, Any], *,
         ahead = future(q, c) if c["terminated"] else 0.0
     elif terminal == "self_loop":
         ahead = 0.0 if c["terminated"] or c["new_state"] == s else future(q, c)
+    elif terminal == "only_self_loop":
+        ahead = 0.0 if c["new_state"] == s else future(q, c)
     else:
         ahead = future(q, c)
-    gamma = c["discount_factor"] if discount else 1.0
+    gamma = {True: c["discount_factor"], False: 1.0, "all": c["discount_factor"],
+             "lr": c["learning_rate"]}[discount]
     target = (c["reward"] if reward else 0.0) + gamma * ahead
     if terminal == "zero" and c["terminated"]:
         target = 0.0
@@ -190,6 +205,9 @@ def _general(future, what_future):
         ("new_state == state does not end the episode: an agent that stays where it is (against a "
          "wall) still has a future; drop it only when terminated is True",
          partial(u, terminal="self_loop")),
+        ("you tested new_state == state instead of terminated: the future is dropped when the "
+         "episode ends (terminated is True), and an agent that stays where it is still has one: "
+         f"0.0 if terminated else {what_future}", partial(u, terminal="only_self_loop")),
         ("when terminated is True the target is the reward alone, not 0: keep the reward, drop "
          f"only discount_factor * {what_future}", partial(u, terminal="zero")),
         ("the TD error has the wrong sign: it is target - Qtable[state, action], and Q moves by "
@@ -204,6 +222,8 @@ def _general(future, what_future):
          "Q + learning_rate * target", partial(u, rate="no_minus", returns="target")),
         ("forgot the discount: multiply the next state's value by discount_factor",
          partial(u, discount=False)),
+        ("the next state's value is multiplied by learning_rate: the discount is discount_factor, "
+         f"reward + discount_factor * {what_future}", partial(u, discount="lr")),
         ("discount only the future: reward + discount_factor * future, not discount_factor * "
          "(reward + future)", partial(u, discount="all")),
         ("forgot the reward: the target is reward + discount_factor * future",
@@ -276,7 +296,7 @@ SARSA = _general(lambda q, c: q[c["new_state"], c["new_action"]],
 
 
 def double_update(qa: np.ndarray, qb: np.ndarray, c: Mapping[str, Any], *,
-                  choose: Literal["a", "b", "sum", "mean"] = "a",
+                  choose: Literal["a", "b", "sum", "mean"] = "a", at: Literal["new", "now"] = "new",
                   value: Literal["a", "b", "mean", "min"] = "b",
                   terminal: Literal["drop", "keep"] = "drop", sign: int = 1,
                   rate: Literal["alpha", "none"] = "alpha", write: Literal["a", "b"] | None = "a",
@@ -284,7 +304,7 @@ def double_update(qa: np.ndarray, qb: np.ndarray, c: Mapping[str, Any], *,
     """One Double Q-learning update with the given parts (the defaults are the right ones)."""
     tables = {"a": qa, "b": qb, "sum": qa + qb, "mean": (qa + qb) / 2}
     s, a, s2 = c["state"], c["action"], c["new_state"]
-    best = int(np.argmax(tables[choose][s2]))
+    best = int(np.argmax(tables[choose][s2 if at == "new" else s]))
     ahead = min(qa[s2, best], qb[s2, best]) if value == "min" else tables[value][s2, best]
     if terminal == "drop" and c["terminated"]:
         ahead = 0.0
@@ -309,6 +329,8 @@ DOUBLE_Q_LEARNING = [
     ("you took the smaller of Qtable_a's and Qtable_b's values of the best next action: the value "
      "comes from Qtable_b alone, Qtable_b[new_state, np.argmax(Qtable_a[new_state])]",
      partial(double_update, value="min")),
+    ("the best next action is chosen in new_state: np.argmax(Qtable_a[new_state]), not in state",
+     partial(double_update, at="now")),
     ("the next action comes from Qtable_a alone, not from the sum of the tables (the sum is for "
      "choosing the actions the agent takes)", partial(double_update, choose="sum")),
     ("that values the next state with the mean of the two tables: the value comes from Qtable_b "
@@ -331,23 +353,27 @@ DOUBLE_Q_LEARNING = [
      partial(double_update, returns="new")),
 ]
 
-# --- evaluation: (episode totals, step rewards) -> (mean, std) ------------------------------------
+# --- evaluation: (episode totals, step rewards, each episode's rewards) -> (mean, std) ------------
 
 EVALUATION = [
     ("the episode's total is not reset: set it to 0 at the start of every episode",
-     lambda totals, steps: (np.mean(np.cumsum(totals)), np.std(np.cumsum(totals)))),
+     lambda totals, steps, episodes: (np.mean(np.cumsum(totals)), np.std(np.cumsum(totals)))),
+    ("each episode's total keeps only its last reward: add every reward to it, total += reward "
+     "(not total = reward)", lambda totals, steps, episodes: (np.mean([e[-1] for e in episodes]),
+                                                               np.std([e[-1] for e in episodes]))),
     ("that is the variance: the spread is the standard deviation, np.std(rewards)",
-     lambda totals, steps: (np.mean(totals), np.var(totals))),
+     lambda totals, steps, episodes: (np.mean(totals), np.var(totals))),
     ("np.std(rewards) (ddof=0, as the article) is the spread asked for; you used ddof=1",
-     lambda totals, steps: (np.mean(totals), np.std(totals, ddof=1) if len(totals) > 1 else np.nan)),
+     lambda totals, steps, episodes: (np.mean(totals),
+                                      np.std(totals, ddof=1) if len(totals) > 1 else np.nan)),
     ("return (mean_reward, std_reward), in this order",
-     lambda totals, steps: (np.std(totals), np.mean(totals))),
+     lambda totals, steps, episodes: (np.std(totals), np.mean(totals))),
     ("return the mean of the episode totals, not their sum",
-     lambda totals, steps: (np.sum(totals), np.std(totals))),
+     lambda totals, steps, episodes: (np.sum(totals), np.std(totals))),
     ("only the last episode was counted: append each episode's total to the list inside the "
-     "episode loop", lambda totals, steps: (totals[-1], 0.0)),
+     "episode loop", lambda totals, steps, episodes: (totals[-1], 0.0)),
     ("you averaged the rewards of single steps: add up each episode's rewards, then average the "
-     "episode totals", lambda totals, steps: (np.mean(steps), np.std(steps))),
+     "episode totals", lambda totals, steps, episodes: (np.mean(steps), np.std(steps))),
 ]
 
 # --- the training loop: ways to replay its steps wrongly ----------------------------------------
@@ -374,9 +400,17 @@ LOOP = {
                        "fixed numbers"),
     "swapped settings": "learning_rate and discount_factor are swapped in your update call",
     "swapped states": "state and new_state are swapped in your update call",
-    "own update": ("your q_learning_update is not right yet: run check_q_learning_update above "
-                   "and fix what it says"),
+    "moved first": ("your loop set state = new_state before the update, so it updated the new "
+                    "state: update Qtable[state, action] for the state the action was taken in, "
+                    "then move on"),
+    "all zeros": ("the Q-table is still all zeros: call q_learning_update at every step, on the "
+                  "table you return itself (a copy, Qtable.copy() or np.array(Qtable), takes the "
+                  "update and is thrown away)"),
 }
+
+OWN_UPDATE = ("your q_learning_update is not right yet: run check_q_learning_update above and fix "
+              "what it says")
+"""Added to check_train's verdict when the loop is right but calls the learner's wrong update."""
 
 # --- crashes: what a learner's exception usually means -------------------------------------------
 

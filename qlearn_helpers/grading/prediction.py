@@ -20,7 +20,7 @@ from gymnasium.wrappers import TimeLimit
 
 from ..course import prediction as package
 from ..worlds import make_env
-from .judging import ExerciseError, call, close, name_mistake, passed, show
+from .judging import ExerciseError, call, checker, close, name_mistake, passed, show
 from .probes import GlobalRandomness, ProbeRng, WatchedEnv
 
 # --- the worlds of the cases ---------------------------------------------------------------------
@@ -339,6 +339,7 @@ def _refuse_the_package(fn):
                             "(the chapter's boxed algorithm says every step)")
 
 
+@checker
 def check_td0_prediction(fn: Callable, *, seed: int = 0) -> None:
     """td0_prediction(env, policy, n_episodes, learning_rate, discount_factor, rng, max_steps) -> V."""
     _refuse_the_package(fn)

@@ -14,12 +14,22 @@ raises `Stop` again at their next line, which leaves any handler (normal runs ar
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
+import gc
+import io
+import linecache
 import math
 import os
+import pickle
 import random
+import select
+import signal
+import struct
 import sys
 import threading
+import time
+import warnings
 from collections.abc import Callable, Collection, Sequence
 from dataclasses import dataclass, field
 from typing import Any, NoReturn, SupportsFloat, TypeVar
@@ -79,43 +89,181 @@ def halt(message: str) -> NoReturn:
     raise Stop(message)
 
 
-def run_limited(fn: Callable[[], _T], seconds: float, message: str | Callable[[], str]) -> _T:
+def run_limited(fn: Callable[[], _T], seconds: float, message: str | Callable[[str], str]) -> _T:
     """fn() in this thread, stopped with Stop(message) if it runs longer than seconds.
 
-    message may be a function, asked when the time is up (it may look at what fn did).
+    message may be a function, asked when the time is up (it may look at what fn did); it gets
+    the line of code the time limit found running ("" when it cannot tell). In the
+    main thread an alarm signal stops it, which also ends a wait such as time.sleep or a lock's
+    acquire; elsewhere an exception is sent to the thread, which lands between two bytecodes.
+    Code stuck in one long C call (sum(range(10**11))) is out of reach of both: `isolated`
+    ends the whole process then.
     """
-    thread, lock = threading.get_ident(), threading.Lock()
     previous_trace = sys.gettrace()
-    state = {"running": True, "fired": False, "timer": None}
-
-    def arm(delay):
-        state["timer"] = threading.Timer(delay, fire)
-        state["timer"].daemon = True
-        state["timer"].start()
-
-    def fire():
-        with lock:
+    state = {"running": True, "fired": False}
+    use_signal = hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()
+    if use_signal:
+        def ring(signum, frame):
             if state["running"]:
                 state["fired"] = True
-                # Raised in the learner's thread at its next Python instruction.
-                ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(thread),
-                                                           ctypes.py_object(_TimedOut))
-                arm(1.0)  # again, in case the learner's code caught it (except BaseException)
+                if frame is not None and "line" not in state:
+                    state["line"] = linecache.getline(frame.f_code.co_filename, frame.f_lineno).strip()
+                raise _TimedOut
+        previous_handler = signal.signal(signal.SIGALRM, ring)
+        # again every second, in case the learner's code caught it (except BaseException)
+        signal.setitimer(signal.ITIMER_REAL, seconds, 1.0)
+    else:
+        thread, lock = threading.get_ident(), threading.Lock()
 
-    arm(seconds)
+        def arm(delay):
+            state["timer"] = threading.Timer(delay, fire)
+            state["timer"].daemon = True
+            state["timer"].start()
+
+        def fire():
+            with lock:
+                if state["running"]:
+                    state["fired"] = True
+                    # Raised in the learner's thread at its next Python instruction.
+                    ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(thread),
+                                                               ctypes.py_object(_TimedOut))
+                    arm(1.0)
+
+        arm(seconds)
+    _tell(("call", seconds))
     try:
         try:
             return fn()
         finally:
+            state["running"] = False  # first: a signal arriving from here on is ignored
             if sys.gettrace() is not previous_trace:  # halt() traced the learner's code
-                sys.settrace(previous_trace)  # first: what follows must not be traced
-            with lock:
-                state["running"] = False
-                state["timer"].cancel()
-            if state["fired"]:  # fired while fn was returning: drop it if still pending
-                ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(thread), None)
+                sys.settrace(previous_trace)  # before what follows, which must not be traced
+            if use_signal:
+                signal.setitimer(signal.ITIMER_REAL, 0)
+                signal.signal(signal.SIGALRM, previous_handler)
+            else:
+                with lock:
+                    state["timer"].cancel()
+                if state["fired"]:  # fired while fn was returning: drop it if still pending
+                    ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(thread), None)
+            _tell(("back",))
     except _TimedOut:
-        raise Stop(message() if callable(message) else message) from None
+        raise Stop(message(state.get("line", "")) if callable(message) else message) from None
+
+
+# --- running a whole check in a child process -------------------------------------------------
+
+GRACE = 2.0
+"""Seconds past a call's time limit before the process running it is ended (the alarm rings
+again after 1 s, for code that caught the first)."""
+
+_to_parent: list[int] = []
+"""The pipe to the checker waiting in the parent, in a child that `isolated` started."""
+
+
+def _send(fd: int, message: object) -> None:
+    data = pickle.dumps(message)
+    os.write(fd, struct.pack("!I", len(data)) + data)
+
+
+def _tell(message: tuple) -> None:
+    """Tell the waiting parent (if any) that a call of the learner's code begins or ends."""
+    if _to_parent:
+        _send(_to_parent[0], message)
+
+
+def _messages(fd: int):
+    """The messages of a child, as they come; None when the child is silent for a while."""
+    buffer = b""
+    while True:
+        ready, _, _ = select.select([fd], [], [], 0.05)
+        if not ready:
+            yield None
+            continue
+        chunk = os.read(fd, 1 << 16)
+        if not chunk:
+            return
+        buffer += chunk
+        while len(buffer) >= 4 and len(buffer) >= 4 + struct.unpack("!I", buffer[:4])[0]:
+            size = struct.unpack("!I", buffer[:4])[0]
+            yield pickle.loads(buffer[4:4 + size])
+            buffer = buffer[4 + size:]
+
+
+class Unreturned(Exception):
+    """The learner's code did not return and could not be stopped: its process was ended."""
+
+
+def can_isolate() -> bool:
+    """True where a check can run in a forked child: Linux, and not already inside one."""
+    return sys.platform.startswith("linux") and not _to_parent
+
+
+def isolated(work: Callable[[], _T], name: str) -> _T:
+    """work() run in a forked child: its result or exception, its printed output printed here.
+
+    The child reports each call of the learner's code (run_limited) and its end; one that has
+    not ended GRACE s after its time limit is stuck where no signal reaches, so the child is
+    killed and Unreturned raised. Nothing the learner's code changes reaches this process.
+    """
+    read_end, write_end = os.pipe()
+    gc.freeze()  # the child's collections then leave the parent's objects (and pages) alone
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", DeprecationWarning)  # "multi-threaded, use of fork()"
+            pid = os.fork()
+    finally:
+        if pid != 0:
+            gc.unfreeze()
+    if pid == 0:  # the child: compute, report, and leave without running anything of the parent's
+        os.close(read_end)
+        _to_parent.append(write_end)
+        out, err = io.StringIO(), io.StringIO()
+        sys.stdout, sys.stderr = out, err  # the parent's streams may be a kernel's sockets
+        try:
+            try:
+                result = ("value", work())
+            except BaseException as error:  # noqa: B036 - every outcome goes to the parent
+                try:
+                    result = ("error", pickle.dumps(error), "")
+                except Exception:
+                    result = ("error", None, f"{type(error).__name__}: {error}")
+            _send(write_end, ("done", result, out.getvalue(), err.getvalue()))
+        finally:
+            os._exit(0)
+    os.close(write_end)
+    deadline, outcome = None, None
+    try:
+        for message in _messages(read_end):
+            if message is None:
+                if deadline is not None and time.monotonic() > deadline[0]:
+                    raise Unreturned(f"{name} did not return within {deadline[1]:g} s and could "
+                                     "not be stopped, so the checker ended it: it is stuck inside "
+                                     "one long call (a sum or numpy operation over a huge range, "
+                                     "time.sleep, a lock?)")
+            elif message[0] == "call":
+                deadline = (time.monotonic() + message[1] + GRACE, message[1] + GRACE)
+            elif message[0] == "back":
+                deadline = None
+            else:
+                outcome = message
+    finally:
+        os.close(read_end)
+        if outcome is None:
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, signal.SIGKILL)
+        os.waitpid(pid, 0)
+    if outcome is None:
+        raise Unreturned(f"{name} ended the checker's process (os._exit, or a crash inside C code) "
+                         "before the check could finish")
+    _, result, out, err = outcome
+    sys.stdout.write(out)
+    sys.stderr.write(err)
+    if result[0] == "value":
+        return result[1]
+    if result[1] is None:
+        raise RuntimeError(result[2])
+    raise pickle.loads(result[1])
 
 
 class GlobalRandomness:
@@ -135,14 +283,33 @@ class GlobalRandomness:
         return False
 
 
+def _forget(log: _Log, entry: object) -> None:
+    """Take entry (that very tuple) out of the log: it turned out to be part of a coin."""
+    if entry is None:
+        return
+    for i in range(len(log) - 1, max(len(log) - 10, 0) - 1, -1):  # it was logged just now
+        if log[i] is entry:
+            del log[i]
+            return
+
+
 class Coin(np.float64):
-    """A draw of rng.random() that logs each comparison: ("coin", value, threshold, op, result)."""
+    """A draw of rng.random() that logs each comparison: ("coin", value, threshold, op, result).
+
+    Scaled by a positive number (rng.random() * 100 < epsilon) it stays a coin, and logs the
+    threshold in the draw's own units (epsilon / 100), so the checker sees the real probability.
+    """
 
     log: list
+    scale = 1.0
+    entry = None
+    """The draw int(rng.random() * n) logged, dropped if the product is compared instead."""
 
     def _logged(self, op, other, result):
         if np.ndim(other) == 0:  # compared with one number (not an array)
-            self.log.append(("coin", float(self), float(other), op, bool(result)))
+            _forget(self.log, self.entry)
+            self.log.append(("coin", float(self) / self.scale, float(other) / self.scale, op,
+                             bool(result)))
         return result
 
     # Comparisons written the other way round (epsilon > u) arrive here reflected.
@@ -159,13 +326,57 @@ class Coin(np.float64):
         return self._logged(">", other, np.float64.__ge__(self, other))
 
     def __mul__(self, other):
-        # int(rng.random() * n_actions) is a draw from range(n_actions): log it as one.
-        if (isinstance(other, (int, np.integer)) and not isinstance(other, (bool, np.bool_))
-                and other >= 1):
-            self.log.append(("draw", range(int(other)), math.floor(float(self) * int(other))))
-        return np.float64.__mul__(self, other)
+        if (not isinstance(other, (int, float, np.integer, np.floating))
+                or isinstance(other, (bool, np.bool_)) or not other > 0):
+            return np.float64.__mul__(self, other)
+        product = Coin(float(self) * other)
+        product.log, product.scale = self.log, self.scale * float(other)
+        if isinstance(other, (int, np.integer)) and other >= 1 and self.scale == 1.0:
+            # int(rng.random() * n_actions) is a draw from range(n_actions): log it as one.
+            product.entry = ("draw", range(int(other)), math.floor(float(self) * int(other)))
+            self.log.append(product.entry)
+        return product
 
     __rmul__ = __mul__
+
+
+class DrawnInt(np.int64):
+    """A draw of rng.integers that, compared with one number, is logged as a coin instead.
+
+    rng.integers(100) < k is true with probability k / 100: the checker reads that off.
+    """
+
+    log: list
+    entry: tuple
+    low: int
+    n: int
+
+    def _below(self, t, inclusive):
+        """How many of the n values are below t (or equal to it, if inclusive)."""
+        top = math.floor(t) + 1 if inclusive else math.ceil(t)
+        return min(max(top - self.low, 0), self.n)
+
+    def _logged(self, op, other, result):
+        if (np.ndim(other) == 0 and isinstance(other, (int, float, np.integer, np.floating))
+                and not _checkers(sys._getframe(2))):  # the checker's own tests of an action
+            _forget(self.log, self.entry)
+            below = self._below(float(other), inclusive=op in ("<=", ">"))
+            value = (int(self) - self.low + 0.5) / self.n
+            self.log.append(("coin", value, below / self.n, "<" if op in ("<", "<=") else ">",
+                             bool(result)))
+        return result
+
+    def __lt__(self, other):
+        return self._logged("<", other, np.int64.__lt__(self, other))
+
+    def __le__(self, other):
+        return self._logged("<=", other, np.int64.__le__(self, other))
+
+    def __gt__(self, other):
+        return self._logged(">", other, np.int64.__gt__(self, other))
+
+    def __ge__(self, other):
+        return self._logged(">=", other, np.int64.__ge__(self, other))
 
 
 class CoinArray(np.ndarray):
@@ -185,21 +396,26 @@ class CoinArray(np.ndarray):
         return self[(0,) * self.ndim] if not args else super().item(*args)
 
 
+RUNAWAY = ("your code drew {n:,} random numbers without calling env.step: does the step loop call "
+           "env.step(action)?")
+"""What ProbeRng says when code draws too often between two steps (n: how many)."""
+
+
 class ProbeRng(np.random.Generator):
     """A numpy Generator that logs coins and action draws; draws the same numbers as default_rng(seed)."""
 
     def __init__(self, seed: int | Sequence[int], log: _Log | None = None,
-                 max_draws_between_steps: int = 10_000):
+                 max_draws_between_steps: int = 10_000, runaway: str = RUNAWAY):
         super().__init__(np.random.PCG64(seed))
         self.log = [] if log is None else log
         self.max_draws, self.draws = max_draws_between_steps, 0
+        self.runaway = runaway
         self.inside = 0  # > 0 while a method's own calls (choice calls integers) must not log
 
     def _count(self):
         self.draws += 1
         if self.draws > self.max_draws:
-            halt(f"your code drew {self.max_draws:,} random numbers without calling env.step: "
-                 "does the step loop call env.step(action)?")
+            halt(self.runaway.format(n=self.max_draws))
 
     def _coin(self, value):
         self._count()
@@ -240,8 +456,12 @@ class ProbeRng(np.random.Generator):
         value = super().integers(low, high, size, dtype, endpoint)
         if not self.inside and (size is None or np.size(value) == 1):  # also rng.integers(n, size=1)[0]
             low, high = (0, low) if high is None else (low, high)
-            self._drew(range(int(low), int(high) + endpoint),
-                       value if size is None else np.ravel(value)[0])
+            options = range(int(low), int(high) + endpoint)
+            self._drew(options, value if size is None else np.ravel(value)[0])
+            if size is None and np.ndim(value) == 0 and np.dtype(dtype) == np.int64:
+                value = DrawnInt(value)
+                value.log, value.entry = self.log, self.log[-1]
+                value.low, value.n = options.start, len(options)
         return value
 
     def choice(self, a: int | npt.ArrayLike, size: _Size = None, replace: bool = True,

@@ -26,7 +26,7 @@ if "google.colab" in sys.modules:
 # %%
 import numpy as np
 
-from qlearn_helpers.grading import check_initialize_q_table
+from qlearn_helpers.grading import check_initialize_q_table, require_checked
 
 
 # %%
@@ -44,6 +44,7 @@ check_initialize_q_table(initialize_q_table)
 
 # %%
 # NBVAL_CHECK_OUTPUT
+require_checked(initialize_q_table)
 Qtable = initialize_q_table(48, 4)
 print(Qtable.shape, Qtable.sum())
 

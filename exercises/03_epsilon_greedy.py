@@ -33,7 +33,7 @@ import math
 
 import numpy as np
 
-from qlearn_helpers.grading import check_decay_epsilon, check_epsilon_greedy
+from qlearn_helpers.grading import check_decay_epsilon, check_epsilon_greedy, require_checked
 
 
 # %%
@@ -67,6 +67,7 @@ check_decay_epsilon(decay_epsilon)
 
 # %%
 # NBVAL_CHECK_OUTPUT
+require_checked(epsilon_greedy, decay_epsilon)
 print([round(decay_epsilon(e, 0.05, 1.0, 0.0005), 3) for e in (0, 1000, 5000)])
 
 # %% [markdown]

@@ -28,7 +28,7 @@ if "google.colab" in sys.modules:
 import numpy as np
 
 from qlearn_helpers import Config, make_env, train
-from qlearn_helpers.grading import check_evaluate_agent
+from qlearn_helpers.grading import check_evaluate_agent, require_checked
 
 
 # %%
@@ -46,6 +46,7 @@ check_evaluate_agent(evaluate_agent)
 
 # %%
 # NBVAL_CHECK_OUTPUT
+require_checked(evaluate_agent)
 env = make_env("CliffWalking-v1")
 config = Config(n_training_episodes=1_000)
 Qtable = train(env, config, progress=False).Qtable

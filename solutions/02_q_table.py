@@ -26,7 +26,7 @@ if "google.colab" in sys.modules:
 # %%
 import numpy as np
 
-from qlearn_helpers.grading import check_initialize_q_table
+from qlearn_helpers.grading import check_initialize_q_table, require_checked
 
 
 # %%
@@ -49,6 +49,7 @@ for seed in range(1, 6):  # five more sets of cases, drawn from other seeds
 
 # %%
 # NBVAL_CHECK_OUTPUT
+require_checked(initialize_q_table)
 Qtable = initialize_q_table(48, 4)
 print(Qtable.shape, Qtable.sum())
 

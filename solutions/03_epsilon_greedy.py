@@ -33,7 +33,7 @@ import math
 
 import numpy as np
 
-from qlearn_helpers.grading import check_decay_epsilon, check_epsilon_greedy
+from qlearn_helpers.grading import check_decay_epsilon, check_epsilon_greedy, require_checked
 
 
 # %%
@@ -78,6 +78,7 @@ for seed in range(1, 6):  # five more sets of cases, drawn from other seeds
 
 # %%
 # NBVAL_CHECK_OUTPUT
+require_checked(epsilon_greedy, decay_epsilon)
 print([round(decay_epsilon(e, 0.05, 1.0, 0.0005), 3) for e in (0, 1000, 5000)])
 
 # %% [markdown]

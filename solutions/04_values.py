@@ -50,7 +50,7 @@ import numpy as np
 
 from qlearn_helpers import make_env
 from qlearn_helpers.course.prediction import cliff_walker, policy_evaluation
-from qlearn_helpers.grading import check_td0_prediction
+from qlearn_helpers.grading import check_td0_prediction, require_checked
 
 
 # %%
@@ -86,6 +86,7 @@ for seed in range(1, 6):  # five more sets of cases, drawn from other seeds
 
 # %%
 # NBVAL_CHECK_OUTPUT
+require_checked(td0_prediction)
 cliff = make_env("CliffWalking-v1")
 walker = cliff_walker(0.1)
 exact = policy_evaluation(cliff, walker, 1.0)

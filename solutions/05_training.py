@@ -28,7 +28,7 @@ if "google.colab" in sys.modules:
 import numpy as np
 
 from qlearn_helpers import Config, decay_epsilon, epsilon_greedy, initialize_q_table, make_env
-from qlearn_helpers.grading import check_q_learning_update, check_train
+from qlearn_helpers.grading import check_q_learning_update, check_train, require_checked
 
 
 # %%
@@ -111,6 +111,7 @@ check_train(train, Config(env_id=find_env_id("Taxi"), n_training_episodes=300, l
 
 # %%
 # NBVAL_CHECK_OUTPUT
+require_checked(train)
 Qtable = train(make_env("CliffWalking-v1"), config, np.random.default_rng(config.seed))
 print("greedy action at the start:", int(np.argmax(Qtable[36])), "(0 = up)")
 

@@ -28,7 +28,7 @@ if "google.colab" in sys.modules:
 import numpy as np
 
 from qlearn_helpers import Config, make_env, train
-from qlearn_helpers.grading import check_evaluate_agent
+from qlearn_helpers.grading import check_evaluate_agent, require_checked
 
 
 # %%
@@ -62,6 +62,7 @@ for seed in range(1, 4):  # three more sets of tables, seeds and worlds
 
 # %%
 # NBVAL_CHECK_OUTPUT
+require_checked(evaluate_agent)
 env = make_env("CliffWalking-v1")
 config = Config(n_training_episodes=1_000)
 Qtable = train(env, config, progress=False).Qtable

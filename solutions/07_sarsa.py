@@ -31,7 +31,7 @@ import matplotlib.pyplot as plt
 from qlearn_helpers import Config, evaluate_agent, make_env, train, transition_table
 from qlearn_helpers.course.experiments import greedy_path
 from qlearn_helpers.course.plots import plot_paths
-from qlearn_helpers.grading import check_sarsa_update
+from qlearn_helpers.grading import check_sarsa_update, require_checked
 
 
 # %%
@@ -61,6 +61,7 @@ for seed in range(1, 6):  # five more sets of cases, drawn from other seeds
 
 # %%
 # NBVAL_CHECK_OUTPUT
+require_checked(sarsa_update)
 env = make_env()
 config = Config(n_training_episodes=500, learning_rate=0.5, discount_factor=1.0,
                 min_epsilon=0.1, max_epsilon=0.1, decay_rate=0.0, max_steps=10_000)
@@ -81,6 +82,7 @@ for name, table in tables.items():
 # next to the edge, one of them falls.
 
 # %%
+require_checked(sarsa_update)
 fig, ax = plt.subplots(figsize=(9, 3.2), layout="constrained")
 plot_paths(ax, paths, env)
 ax.set_title("Greedy paths after 500 episodes, epsilon 0.1")

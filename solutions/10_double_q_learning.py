@@ -36,7 +36,7 @@ if "google.colab" in sys.modules:
 import numpy as np
 
 from qlearn_helpers import Config, make_env, train
-from qlearn_helpers.grading import check_double_q_learning_update
+from qlearn_helpers.grading import check_double_q_learning_update, require_checked
 
 
 # %%
@@ -77,6 +77,7 @@ for seed in range(1, 6):  # five more sets of cases, drawn from other seeds
 
 # %%
 # NBVAL_CHECK_OUTPUT
+require_checked(double_q_learning_update)
 env = make_env("MaximizationBias-v0")
 config = Config(env_id="MaximizationBias-v0", n_training_episodes=300, learning_rate=0.1,
                 discount_factor=1.0, min_epsilon=0.1, max_epsilon=0.1, decay_rate=0.0, max_steps=2)

@@ -108,7 +108,7 @@ _RESULTS: dict[str, tuple[str, object, bool]] = {}
 
 
 def checker(check: _F) -> _F:
-    """check, run where it can be stopped (`probes.isolated`), and its verdict kept for `checked`."""
+    """check, run where it can be stopped (`probes.isolated`), its verdict kept for `require_checked`."""
     @functools.wraps(check)
     def run(fn, *args, **kwargs):
         name = getattr(fn, "__name__", "your function")
@@ -125,18 +125,22 @@ def checker(check: _F) -> _F:
     return run
 
 
-def checked(fn: _F) -> _F:
-    """fn, if the last check of it passed; else ExerciseError, one line saying which check to run."""
-    name = getattr(fn, "__name__", "this function")
-    if name not in _RESULTS:
-        raise ExerciseError(f"run the check of {name} above first: this cell uses your {name}")
-    check, tried, ok = _RESULTS[name]
-    if not ok:
-        raise ExerciseError(f"{name} has not passed {check}({name}) yet: its cell above says what "
-                            "to fix; this cell uses it")
-    if tried is not fn and getattr(tried, "__code__", None) != getattr(fn, "__code__", None):
-        raise ExerciseError(f"{name} has changed since it passed: run {check}({name}) again")
-    return fn
+def require_checked(*functions: Callable[..., object]) -> None:
+    """Stop the cell in one line unless each function passed its check's last run.
+
+    The cells after a check start with it, so a learner whose check failed reads which check to
+    run again, not a NameError or a traceback from code that uses a wrong function.
+    """
+    for fn in functions:
+        name = getattr(fn, "__name__", "this function")
+        if name not in _RESULTS:
+            raise ExerciseError(f"run the check of {name} above first: this cell uses your {name}")
+        check, tried, ok = _RESULTS[name]
+        if not ok:
+            raise ExerciseError(f"{name} has not passed {check}({name}) yet: that cell says what to "
+                                "fix; this cell runs once it passes")
+        if tried is not fn and getattr(tried, "__code__", None) != getattr(fn, "__code__", None):
+            raise ExerciseError(f"{name} has changed since it passed: run {check}({name}) again")
 
 
 def passed(name: str, detail: str = "") -> None:

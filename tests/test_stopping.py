@@ -96,3 +96,13 @@ def test_nothing_the_learner_s_code_changes_outlives_the_check(capsys):
     assert "computing 0" in out and out.rstrip().endswith("decay_epsilon is correct: 20 cases, "
                                                           "episode 0 included")
     assert changed == []  # the check ran in a child process: only its output came back
+
+
+def test_without_a_child_process_the_alarm_still_stops_a_sleep(short_limits, monkeypatch):
+    monkeypatch.setattr(judging, "can_isolate", lambda: False)  # as on a system without fork
+
+    def sleeps(episode, min_epsilon, max_epsilon, decay_rate):
+        time.sleep(10**6)
+
+    refused(check_decay_epsilon, sleeps,
+            "sleeps was stopped after 0.3 s while it waited in `time.sleep(10**6)`")

@@ -85,8 +85,7 @@ def refuse_the_package(fn: object, name: str) -> None:
     code, found = getattr(inner, "__code__", None), getattr(inner, "__globals__", {})
     if code is None:
         return
-    closure = [c.cell_contents for c in getattr(inner, "__closure__", None) or ()
-               if c.cell_contents is not c and _has_value(c)]
+    closure = [c.cell_contents for c in getattr(inner, "__closure__", None) or () if _has_value(c)]
     seen = [found.get(n) for n in code.co_names] + closure
     modules = [m for m in seen if isinstance(m, types.ModuleType)
                and (m.__name__ == "qlearn_helpers" or m.__name__.startswith("qlearn_helpers."))]
@@ -188,7 +187,7 @@ def call(fn: Callable[..., object], *args: object, seconds: float | None = None,
 
 def _waiting(line: str) -> str:
     """The end of the time limit's message when the code was waiting in this line, else ""."""
-    if re.search(r"\b(sleep|acquire|wait|join|input|recv|getpass|select)\s*\(", line):
+    if re.search(r"\b(sleep|acquire|wait|input|recv|getpass)\s*\(", line):
         return f" while it waited in `{line}`: a check cannot wait, so remove the wait"
     return ""
 

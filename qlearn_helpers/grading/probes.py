@@ -5,7 +5,8 @@
   so `rng.random() < epsilon` tells the checker the epsilon used, however the code is written.
 - `WatchedEnv` logs every reset and step into the same log, and stops a loop that steps past
   `max_steps`, past the end of an episode, or resets too often.
-- `run_limited` stops code that runs longer than a few seconds without touching either.
+- `run_limited` stops code that runs longer than a few seconds without touching either, and
+  `isolated` runs a whole check in a forked child, ended if the learner's code is stuck in C.
 
 Stopping happens by raising `Stop`, a BaseException: a learner's `except Exception` cannot
 swallow it. A bare `except:` can; so once stopped, `halt` also traces the learner's frames and

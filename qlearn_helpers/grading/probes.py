@@ -100,6 +100,7 @@ def run_limited(fn: Callable[[], _T], seconds: float, message: str | Callable[[s
     Code stuck in one long C call (sum(range(10**11))) is out of reach of both: `isolated`
     ends the whole process then.
     """
+    _tell(("call", seconds))  # before the alarm is set, so it cannot interrupt this
     previous_trace = sys.gettrace()
     state = {"running": True, "fired": False}
     use_signal = hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()
@@ -131,7 +132,6 @@ def run_limited(fn: Callable[[], _T], seconds: float, message: str | Callable[[s
                     arm(1.0)
 
         arm(seconds)
-    _tell(("call", seconds))
     try:
         try:
             return fn()
@@ -164,7 +164,9 @@ _to_parent: list[int] = []
 
 def _send(fd: int, message: object) -> None:
     data = pickle.dumps(message)
-    os.write(fd, struct.pack("!I", len(data)) + data)
+    data = memoryview(struct.pack("!I", len(data)) + data)
+    while data:  # a long message may take more than one write
+        data = data[os.write(fd, data):]
 
 
 def _tell(message: tuple) -> None:
@@ -209,10 +211,15 @@ def isolated(work: Callable[[], _T], name: str) -> _T:
     """
     read_end, write_end = os.pipe()
     gc.freeze()  # the child's collections then leave the parent's objects (and pages) alone
+    pid = -1
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", DeprecationWarning)  # "multi-threaded, use of fork()"
             pid = os.fork()
+    except OSError:  # no process to spare: the check runs here, with the alarm only
+        os.close(read_end)
+        os.close(write_end)
+        return work()
     finally:
         if pid != 0:
             gc.unfreeze()

@@ -26,7 +26,7 @@ if "google.colab" in sys.modules:
 # %%
 import numpy as np
 
-from qlearn_helpers.grading import check_initialize_q_table
+from qlearn_helpers.grading import check_initialize_q_table, require_checked
 
 
 # %%
@@ -43,6 +43,7 @@ check_initialize_q_table(initialize_q_table)
 # Once the check passes, your table fits CliffWalking:
 
 # %%
+require_checked(initialize_q_table)
 Qtable = initialize_q_table(48, 4)
 print(Qtable.shape, Qtable.sum())
 

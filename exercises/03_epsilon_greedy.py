@@ -33,7 +33,7 @@ import math
 
 import numpy as np
 
-from qlearn_helpers.grading import check_decay_epsilon, check_epsilon_greedy
+from qlearn_helpers.grading import check_decay_epsilon, check_epsilon_greedy, require_checked
 
 
 # %%
@@ -66,6 +66,7 @@ check_decay_epsilon(decay_epsilon)
 # With both passing: the article's schedule at a few episodes.
 
 # %%
+require_checked(epsilon_greedy, decay_epsilon)
 print([round(decay_epsilon(e, 0.05, 1.0, 0.0005), 3) for e in (0, 1000, 5000)])
 
 # %% [markdown]

@@ -33,7 +33,7 @@ import math
 
 import numpy as np
 
-from qlearn_helpers.grading import check_decay_epsilon, check_epsilon_greedy
+from qlearn_helpers.grading import check_decay_epsilon, check_epsilon_greedy, require_checked
 
 
 # %%
@@ -77,6 +77,7 @@ for seed in range(1, 6):  # five more sets of cases, drawn from other seeds
 # With both passing: the article's schedule at a few episodes.
 
 # %% tags=["nbval-check-output"]
+require_checked(epsilon_greedy, decay_epsilon)
 print([round(decay_epsilon(e, 0.05, 1.0, 0.0005), 3) for e in (0, 1000, 5000)])
 
 # %% [markdown]

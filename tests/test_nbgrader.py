@@ -57,10 +57,15 @@ def tuned_learner():
     """An initialize_q_table written only for the sizes the visible check asks about."""
     import numpy as np
 
+    from unittest import mock
+
+    from qlearn_helpers.grading import judging
     from qlearn_helpers.grading.checks import check_initialize_q_table
 
     asked = []
-    check_initialize_q_table(lambda s, a: asked.append((s, a)) or np.zeros((s, a)))
+    with mock.patch.object(judging, "can_isolate", lambda: False):  # in this process: asked fills in
+        check_initialize_q_table(lambda s, a: asked.append((s, a)) or np.zeros((s, a)))
+    assert asked
     return f'''def initialize_q_table(state_space, action_space):
     """Zeros for the sizes the visible check tries, and nothing right elsewhere."""
     if (state_space, action_space) in {set(asked)!r}:

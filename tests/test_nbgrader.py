@@ -55,9 +55,9 @@ CHECKSUM_WARNING = re.compile(r"Attribute 'checksum' for cell (\w+) has changed"
 
 def tuned_learner():
     """An initialize_q_table written only for the sizes the visible check asks about."""
-    import numpy as np
-
     from unittest import mock
+
+    import numpy as np
 
     from qlearn_helpers.grading import judging
     from qlearn_helpers.grading.checks import check_initialize_q_table

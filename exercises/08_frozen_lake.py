@@ -36,7 +36,7 @@ import numpy as np
 from qlearn_helpers import Config, make_env
 from qlearn_helpers.course.oracle import best_return, greedy_return
 from qlearn_helpers.course.plots import plot_q_table, plot_worlds
-from qlearn_helpers.grading import check_frozen_lake
+from qlearn_helpers.grading import check_frozen_lake, require_checked
 from qlearn_helpers.grading.progress import show_progress
 
 # %%
@@ -157,6 +157,7 @@ check_frozen_lake(slippery_lake, train, evaluate_agent, slippery=True)
 
 # %%
 # Figure: Two 4 by 4 grids side by side, each cell coloured by its best value with an arrow for the greedy move: on the calm lake the arrows trace a shortest path to the goal; on the slippery lake the agent first moves left into the wall, and many arrows point away from the nearest hole.
+require_checked(calm_lake, slippery_lake)
 fig, axes = plt.subplots(1, 2, figsize=(9, 4), layout="constrained")
 for ax, (title, make_lake) in zip(axes, [("calm", calm_lake), ("slippery", slippery_lake)]):
     env, config = make_lake()

@@ -13,6 +13,7 @@ import pytest
 import qlearn_helpers.grading.frozen_lake as lake
 from qlearn_helpers import Config, make_env
 from qlearn_helpers.grading import ExerciseError, check_frozen_lake
+from qlearn_helpers.training import train as course_train
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -191,3 +192,31 @@ def test_training_that_takes_too_long_is_stopped_with_what_it_did(monkeypatch):
     endless = CALM.replace(n_training_episodes=200_000)
     refused(world(endless, is_slippery=False), r"train was stopped after 0.5 s after \d+ of your "
             "200000 episodes: train fewer")
+
+
+def test_the_course_s_own_functions_are_refused_and_a_patched_reference_changes_nothing(monkeypatch):
+    from qlearn_helpers import evaluation
+
+    refused(S["calm_lake"], "that is the course's own evaluate_agent: write your own evaluate_agent",
+            evaluate_agent=evaluation.evaluate_agent)
+
+    def mine(env, config, rng):
+        return course_train(env, config, progress=False).Qtable
+
+    refused(S["calm_lake"], "your train calls the course's own train", train=mine)
+    # A learner who replaces the package's evaluate_agent cannot make a constant pass.
+    monkeypatch.setattr(evaluation, "evaluate_agent", lambda *args: (1.0, 0.0))
+    refused(S["calm_lake"], r"gave \(1.0, 0.0\) for your calm lake's table played on the slippery lake",
+            evaluate_agent=lambda *args: (1.0, 0.0))
+
+
+def test_a_call_stuck_in_c_is_ended_in_one_line(monkeypatch):
+    monkeypatch.setattr(lake, "TRAIN_TIME_LIMIT", 1.0)
+
+    def stuck(env, config, rng):
+        return sum(range(10**12))  # one C call: no signal stops it
+
+    start = time.perf_counter()
+    with pytest.raises(ExerciseError, match="did not return within .* could not be stopped"):
+        check(S["calm_lake"], train=stuck)
+    assert time.perf_counter() - start < 30

@@ -16,12 +16,21 @@ from collections.abc import Callable
 import gymnasium as gym
 import numpy as np
 
-from .. import evaluation, tabular
 from ..config import Config
 from ..course import oracle
 from ..transitions import transition_table
 from ..worlds import make_env
-from .judging import ExerciseError, call, close, number, passed
+from .judging import (  # private copies of the references: a learner's patch cannot reach them
+    ExerciseError,
+    call,
+    checker,
+    close,
+    evaluation,
+    number,
+    passed,
+    refuse_the_package,
+    tabular,
+)
 from .loops import _probe, _watched_training
 
 LAKE = "FrozenLake-v1"
@@ -169,10 +178,26 @@ def _check_evaluation(evaluate_agent, table, slippery):
                         "check_evaluate_agent on it")
 
 
+def _check_evaluation_on_slips(evaluate_agent, table):
+    """The calm lake's table played on the slippery lake: a perfect agent's (1.0, 0.0) cannot be
+    returned without playing (a constant evaluate_agent would pass the calm lake alone)."""
+    n = EVAL_EPISODES[True]
+    got = call(evaluate_agent, _lake(True), EVAL_STEPS, n, table.copy(), list(range(n)), seconds=10)
+    want = evaluation.evaluate_agent(_lake(True), EVAL_STEPS, n, table, list(range(n)))
+    ok = isinstance(got, (tuple, list)) and len(got) == 2 and None not in map(number, got)
+    if not (ok and close(tuple(number(x) for x in got), want)):
+        raise ExerciseError(f"your evaluate_agent gave {got!r} for your calm lake's table played on "
+                            f"the slippery lake ({n} episodes seeded 0 to {n - 1}); they give "
+                            f"({want[0]:.4g}, {want[1]:.4g}): does it play the episodes it is given?")
+
+
+@checker
 def check_frozen_lake(make_lake: Callable, train: Callable, evaluate_agent: Callable, *,
                       slippery: bool, seed: int = 0) -> None:
     """make_lake() -> (env, config): the learner's train and evaluate_agent, graded on that lake."""
     name = getattr(make_lake, "__name__", "your function")
+    refuse_the_package(train, "train")
+    refuse_the_package(evaluate_agent, "evaluate_agent")
     # The loop first, on the checker's own short runs: a wrong loop is named before any grade.
     for kind in ("ends", "cap"):
         env, probe, _ = _probe(seed, kind)
@@ -202,6 +227,7 @@ def check_frozen_lake(make_lake: Callable, train: Callable, evaluate_agent: Call
     measured = _check_evaluation(evaluate_agent, table, slippery)
     n = EVAL_EPISODES[slippery]
     if not slippery:
+        _check_evaluation_on_slips(evaluate_agent, table)
         passed(name, f"your agent reaches the goal every time, in {_greedy_moves(table)} moves "
                      f"(the shortest way: {SHORTEST_PATH}); your evaluate_agent agrees, "
                      f"{measured:.0%}")

@@ -37,7 +37,7 @@ def initialize_q_table(state_space, action_space):
     ### END SOLUTION
 
 
-# %%
+# %% tags=["nbval-check-output"]
 check_initialize_q_table(initialize_q_table)
 ### BEGIN HIDDEN TESTS
 for seed in range(1, 6):  # five more sets of cases, drawn from other seeds

@@ -46,7 +46,7 @@ def epsilon_greedy(Qtable, state, epsilon, rng):
     ### END SOLUTION
 
 
-# %%
+# %% tags=["nbval-check-output"]
 check_epsilon_greedy(epsilon_greedy)
 ### BEGIN HIDDEN TESTS
 for seed in range(1, 6):  # five more sets of cases, drawn from other seeds
@@ -66,7 +66,7 @@ def decay_epsilon(episode, min_epsilon, max_epsilon, decay_rate):
     ### END SOLUTION
 
 
-# %%
+# %% tags=["nbval-check-output"]
 check_decay_epsilon(decay_epsilon)
 ### BEGIN HIDDEN TESTS
 for seed in range(1, 6):  # five more sets of cases, drawn from other seeds

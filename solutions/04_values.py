@@ -72,7 +72,7 @@ def td0_prediction(env, policy, n_episodes, learning_rate, discount_factor, rng,
     ### END SOLUTION
 
 
-# %%
+# %% tags=["nbval-check-output"]
 check_td0_prediction(td0_prediction)
 ### BEGIN HIDDEN TESTS
 for seed in range(1, 6):  # five more sets of cases, drawn from other seeds

@@ -43,7 +43,7 @@ def q_learning_update(Qtable, state, action, reward, new_state, terminated,
     ### END SOLUTION
 
 
-# %%
+# %% tags=["nbval-check-output"]
 check_q_learning_update(q_learning_update)
 ### BEGIN HIDDEN TESTS
 for seed in range(1, 6):  # five more sets of cases, drawn from other seeds
@@ -91,7 +91,7 @@ def train(env, config, rng):
     return Qtable
 
 
-# %%
+# %% tags=["nbval-check-output"]
 config = Config(n_training_episodes=500)
 check_train(train, config)
 ### BEGIN HIDDEN TESTS

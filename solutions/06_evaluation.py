@@ -50,7 +50,7 @@ def evaluate_agent(env, max_steps, n_eval_episodes, Qtable, seed):
     ### END SOLUTION
 
 
-# %%
+# %% tags=["nbval-check-output"]
 check_evaluate_agent(evaluate_agent)
 ### BEGIN HIDDEN TESTS
 for seed in range(1, 4):  # three more sets of tables, seeds and worlds

@@ -46,7 +46,7 @@ def sarsa_update(Qtable, state, action, reward, new_state, new_action, terminate
     ### END SOLUTION
 
 
-# %%
+# %% tags=["nbval-check-output"]
 check_sarsa_update(sarsa_update)
 ### BEGIN HIDDEN TESTS
 for seed in range(1, 6):  # five more sets of cases, drawn from other seeds

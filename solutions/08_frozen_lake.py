@@ -158,7 +158,7 @@ def calm_lake():
     return env, config
 
 
-# %%
+# %% tags=["nbval-check-output"]
 check_frozen_lake(calm_lake, train, evaluate_agent, slippery=False)
 ### BEGIN HIDDEN TESTS
 for seed in (1, 2):  # other short runs of the checker's before the grade
@@ -188,7 +188,7 @@ def slippery_lake():
     return env, config
 
 
-# %%
+# %% tags=["nbval-check-output"]
 check_frozen_lake(slippery_lake, train, evaluate_agent, slippery=True)
 ### BEGIN HIDDEN TESTS
 for seed in (1, 2):  # other short runs of the checker's before the grade

@@ -52,7 +52,7 @@ def double_q_learning_update(Qtable_a, Qtable_b, state, action, reward, new_stat
     ### END SOLUTION
 
 
-# %%
+# %% tags=["nbval-check-output"]
 check_double_q_learning_update(double_q_learning_update)
 ### BEGIN HIDDEN TESTS
 for seed in range(1, 6):  # five more sets of cases, drawn from other seeds

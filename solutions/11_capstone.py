@@ -68,7 +68,7 @@ def lake_choices():
     ### END SOLUTION
 
 
-# %%
+# %% tags=["nbval-check-output"]
 lake_grade = check_capstone(lake_choices)
 ### BEGIN HIDDEN TESTS
 for seed in (1, 2):  # each: five new runs of your recipe
@@ -108,7 +108,7 @@ def taxi_choices():
     ### END SOLUTION
 
 
-# %%
+# %% tags=["nbval-check-output"]
 taxi_grade = check_capstone(taxi_choices)
 ### BEGIN HIDDEN TESTS
 for seed in (1, 2):

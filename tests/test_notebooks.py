@@ -192,6 +192,19 @@ def test_the_outputs_that_matter_are_really_checked_by_nbval():
     assert sum(len(checked_cells(nb)) for nb in lessons) >= 50
 
 
+def test_every_check_s_verdict_in_the_solutions_is_compared_by_nbval():
+    """The committed checker messages are current: nbval compares every check cell of the solutions."""
+    import re
+
+    for rel in [r for r in IPYNBS if r.parts[0] == "solutions"]:
+        nb = nbformat.read(ROOT / rel, as_version=4)
+        checks = [c for c in nb.cells if c.cell_type == "code"
+                  and re.search(r"^(\w+ = )?check_\w+\(", c.source, re.M)]
+        assert checks, rel
+        assert all(c in checked_cells(nb) for c in checks), f"{rel}: a check cell nbval does not compare"
+        assert all("✓" in str(c.outputs) for c in checks), f"{rel}: a check cell without its verdict"
+
+
 def test_nbval_fails_when_a_checked_output_changes(tmp_path):
     import subprocess
 

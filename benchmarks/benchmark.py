@@ -8,7 +8,10 @@ figure is the best of a few repeats.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import time
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -19,6 +22,8 @@ from qlearn_helpers.course import many_runs
 from qlearn_helpers.course.experiments import BOOK_CLIFF, compare_algorithms, left_share, maximization_bias
 from qlearn_helpers.course.many_runs import FEW_RUNS, train_many
 from qlearn_helpers.course.oracle import value_iteration
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def best_of(repeats, fn):
@@ -162,6 +167,39 @@ def print_timings(repeats):
     print("(the explorer's figures: benchmarks/explorer.py, which `make bench` runs next)")
 
 
+def solution_functions(name):
+    """The functions a worked solution defines (solutions/<name>.py), without running its checks."""
+    import jupytext
+
+    found = {}
+    for cell in jupytext.read(ROOT / "solutions" / f"{name}.py").cells:
+        if cell.cell_type == "code" and ("\ndef " in f"\n{cell.source}" or cell.source.startswith("import")):
+            exec(cell.source, found)
+    return found
+
+
+def print_grading_times(repeats):
+    """Seconds to grade the worked solutions of exercise 8 and the capstone (target: 5 s a world)."""
+    from qlearn_helpers.grading import check_capstone, check_frozen_lake
+
+    lake = solution_functions("08_frozen_lake")
+    capstone = solution_functions("11_capstone")
+    jobs = [("check_frozen_lake, calm lake (exercise 8's solution)",
+             lambda: check_frozen_lake(lake["calm_lake"], lake["train"], lake["evaluate_agent"],
+                                       slippery=False)),
+            ("check_frozen_lake, slippery lake",
+             lambda: check_frozen_lake(lake["slippery_lake"], lake["train"], lake["evaluate_agent"],
+                                       slippery=True)),
+            ("check_capstone, FrozenLake8x8 (solution's recipe, 5 runs)",
+             lambda: check_capstone(capstone["lake_choices"])),
+            ("check_capstone, Taxi (5 runs)", lambda: check_capstone(capstone["taxi_choices"]))]
+    print(f"{'grading the worked solutions':58} {'seconds':>9} {'target':>10}")
+    for name, job in jobs:
+        with contextlib.redirect_stdout(io.StringIO()):
+            seconds, _ = best_of(repeats, job)
+        print(f"{name:58} {seconds:>9.2f} {'<= 5 s':>10}")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=2_000)
@@ -175,6 +213,8 @@ def main():
     print_table(rows, base_rate)
     print()
     print_timings(args.repeats)
+    print()
+    print_grading_times(args.repeats)
     memory_figures(config)
     print()
     bench_figure_6_5(args.repeats)

@@ -110,11 +110,17 @@ def evaluate_agent(env, max_steps, n_eval_episodes, Qtable, seed):
 # - the config: a `Config(env_id="FrozenLake-v1", ...)` with the settings you choose. Keep
 #   `max_steps=100`, the lake's own limit.
 #
-# Choose the settings yourself. Think about the reward first: the goal pays the only one. Until
-# the agent has found it once, every value stays 0. What must epsilon do until then?
+# Choose the settings yourself. `Config` takes the fields of exercise 5: `n_training_episodes`,
+# `learning_rate`, `discount_factor`, `max_epsilon`, `min_epsilon`, `decay_rate`, `max_steps`
+# and `seed`. Run `Config()` in a new cell to see their defaults. Think about the reward first:
+# the goal pays the only one. Until the agent has found it once, every value stays 0. What must
+# epsilon do until then?
 #
-# The check watches your `train` on two short runs of its own first. Then it trains on your
-# world with your settings and grades the greedy policy. Here it must reach the goal every time.
+# The check first watches your `train` on two short runs of its own, on small cliff worlds of 48
+# states (exercise 5's). So size the table from `env.observation_space.n`, and cap each episode
+# at `config.max_steps`. Then it trains on your world with your settings, for at most 30 seconds.
+# A few thousand episodes take a second or two. Last, it grades the greedy policy: here it must
+# reach the goal every time.
 
 # %%
 def calm_lake():

@@ -10,6 +10,7 @@ import jupytext
 import numpy as np
 import pytest
 
+import qlearn_helpers as qh
 import qlearn_helpers.grading.frozen_lake as lake
 from qlearn_helpers import Config, make_env
 from qlearn_helpers.grading import ExerciseError, check_frozen_lake
@@ -57,11 +58,10 @@ def exact_success(P, policy, steps):
     return value[0]
 
 
-def test_the_solution_passes_both_lakes_within_five_seconds_each(capsys):
+def test_the_solution_passes_both_lakes(capsys):
+    # How long each takes is a figure of `make bench` (benchmarks/benchmark.py), not a test.
     for make_lake, slippery in ((S["calm_lake"], False), (S["slippery_lake"], True)):
-        start = time.perf_counter()
         check(make_lake, slippery=slippery)
-        assert time.perf_counter() - start < 5
     out = capsys.readouterr().out
     assert "✓ calm_lake is correct: your agent reaches the goal every time, in 6 moves" in out
     assert "✓ slippery_lake is correct" in out and "of the best possible" in out
@@ -174,6 +174,23 @@ def test_a_wrong_loop_is_named_before_any_grade():
         return Qtable
 
     refused(S["calm_lake"], "you passed truncated where the update needs terminated", train=truncated_flag)
+
+    def moved_first(env, config, rng):  # short runs cannot tell this from swapped states: the next run does
+        Qtable = S["initialize_q_table"](env.observation_space.n, env.action_space.n)
+        for episode in range(config.n_training_episodes):
+            epsilon = S["decay_epsilon"](episode, config.min_epsilon, config.max_epsilon, config.decay_rate)
+            state, info = env.reset(seed=config.seed if episode == 0 else None)
+            for _ in range(config.max_steps):
+                action = S["epsilon_greedy"](Qtable, state, epsilon, rng)
+                new_state, reward, terminated, truncated, info = env.step(action)
+                state = new_state
+                S["q_learning_update"](Qtable, state, action, reward, new_state, terminated,
+                                       config.learning_rate, config.discount_factor)
+                if terminated or truncated:
+                    break
+        return Qtable
+
+    refused(S["calm_lake"], "your loop set state = new_state before the update", train=moved_first)
     refused(S["calm_lake"], "return the Q-table, a numpy array of shape",
             train=lambda env, config, rng: S["train"](env, config, rng).tolist())
 
@@ -204,6 +221,24 @@ def test_the_course_s_own_functions_are_refused_and_a_patched_reference_changes_
         return course_train(env, config, progress=False).Qtable
 
     refused(S["calm_lake"], "your train calls the course's own train", train=mine)
+
+    def package_parts(env, config, rng):
+        Qtable = qh.initialize_q_table(env.observation_space.n, env.action_space.n)
+        for episode in range(config.n_training_episodes):
+            epsilon = qh.decay_epsilon(episode, config.min_epsilon, config.max_epsilon, config.decay_rate)
+            state, info = env.reset(seed=config.seed if episode == 0 else None)
+            for _ in range(config.max_steps):
+                action = qh.epsilon_greedy(Qtable, state, epsilon, rng)
+                new_state, reward, terminated, truncated, info = env.step(action)
+                qh.q_learning_update(Qtable, state, action, reward, new_state, terminated,
+                                     config.learning_rate, config.discount_factor)
+                state = new_state
+                if terminated or truncated:
+                    break
+        return Qtable
+
+    refused(S["calm_lake"], "your train calls the course's own initialize_q_table: this exercise builds",
+            train=package_parts)
     # A learner who replaces the package's evaluate_agent cannot make a constant pass.
     monkeypatch.setattr(evaluation, "evaluate_agent", lambda *args: (1.0, 0.0))
     refused(S["calm_lake"], r"gave \(1.0, 0.0\) for your calm lake's table played on the slippery lake",

@@ -88,3 +88,14 @@ def test_a_check_that_passes_records_it_and_one_that_fails_does_not(where):
     with pytest.raises(ExerciseError):
         check_decay_epsilon(lambda episode, min_epsilon, max_epsilon, decay_rate: max_epsilon)
     assert set(json.loads(where.read_text())["passed"]) == {"initialize_q_table"}
+
+
+def test_two_processes_recording_at_once_lose_nothing(where):
+    import subprocess
+    import sys
+
+    code = ("import sys\nfrom qlearn_helpers.grading import progress\n"
+            "for i in range(150):\n    progress.record_pass(f'{sys.argv[1]}{i}')\n")
+    writers = [subprocess.Popen([sys.executable, "-c", code, tag]) for tag in "ab"]
+    assert [w.wait(timeout=120) for w in writers] == [0, 0]
+    assert len(json.loads(where.read_text())["passed"]) == 300

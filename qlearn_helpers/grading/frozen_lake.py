@@ -31,8 +31,10 @@ from .judging import (  # private copies of the references: a learner's patch ca
     refuse_the_package,
     tabular,
 )
-from .loops import _probe, _watched_training
+from .loops import short_runs, watch_runs
 
+PARTS = ("initialize_q_table", "epsilon_greedy", "decay_epsilon", "q_learning_update")
+"""The learner's functions of exercises 2-5 that its train must call, not the course's."""
 LAKE = "FrozenLake-v1"
 EVAL_STEPS = 100
 """Steps of a graded episode: FrozenLake's own time limit."""
@@ -81,6 +83,9 @@ def _check_world(name, env, config, slippery):
     if not isinstance(config, Config):
         raise ExerciseError(f"{name} must return (env, config) with a Config second; got "
                             f"{type(config).__name__}")
+    if getattr(env, "render_mode", None) == "human":
+        raise ExerciseError(f"{name} returned a lake with render_mode='human': it draws every step "
+                            "in a window, which slows training to a crawl; leave render_mode out")
     world = env.spec.id if env.spec else type(env.unwrapped).__name__
     if world != LAKE:
         raise ExerciseError(f"{name} returned {world}: this exercise is the lake, "
@@ -95,7 +100,8 @@ def _check_world(name, env, config, slippery):
         if _same_model(env, _lake(not slippery)):
             raise ExerciseError(
                 f"{name} returned a slippery lake: FrozenLake slips unless told not to, "
-                f"make_env({LAKE!r}, is_slippery=False)" if not slippery else
+                f"make_env({LAKE!r}, is_slippery=False) (or is slippery=False in this check's "
+                "call the wrong one?)" if not slippery else
                 f"{name} returned a lake that does not slip: this part is about the slippery "
                 f"lake, make_env({LAKE!r}) (is_slippery=True is the default)")
         raise ExerciseError(f"{name} returned the lake with other slips or rewards than the "
@@ -130,7 +136,9 @@ def _why(tally, config, table, reference, slippery):
         return (f"in its {n} training episodes your agent never reached the goal, so its table "
                 f"is all zeros and the greedy policy just walks left. The goal pays the only "
                 f"reward, and random moves find it about once in {once_in:.0f} episodes."
-                f"{schedule} Explore for longer: a smaller decay_rate, or more episodes.")
+                + (f" {n} episodes are too few for that: train more episodes."
+                   if n < 3 * once_in else
+                   f"{schedule} Explore for longer: a smaller decay_rate, or more episodes."))
     timeouts = oracle.timeout_share(reference, table, EVAL_STEPS)
     if config.discount_factor == 1 and timeouts > 0:
         return ("with discount_factor=1 a detour is worth as much as the shortest way: every "
@@ -188,7 +196,8 @@ def _check_evaluation_on_slips(evaluate_agent, table):
     if not (ok and close(tuple(number(x) for x in got), want)):
         raise ExerciseError(f"your evaluate_agent gave {got!r} for your calm lake's table played on "
                             f"the slippery lake ({n} episodes seeded 0 to {n - 1}); they give "
-                            f"({want[0]:.4g}, {want[1]:.4g}): does it play the episodes it is given?")
+                            f"({want[0]:.4g}, {want[1]:.4g}): run exercise 6's check_evaluate_agent "
+                            "on your evaluate_agent, it names the mistake")
 
 
 @checker
@@ -198,10 +207,15 @@ def check_frozen_lake(make_lake: Callable, train: Callable, evaluate_agent: Call
     name = getattr(make_lake, "__name__", "your function")
     refuse_the_package(train, "train")
     refuse_the_package(evaluate_agent, "evaluate_agent")
+    for part in PARTS:  # the exercise: the whole agent from the learner's own functions
+        try:
+            refuse_the_package(train, part)
+        except ExerciseError:
+            raise ExerciseError(f"your train calls the course's own {part}: this exercise builds the "
+                                f"agent from your functions, so paste your {part} in the first cell "
+                                "and call that one") from None
     # The loop first, on the checker's own short runs: a wrong loop is named before any grade.
-    for kind in ("ends", "cap"):
-        env, probe, _ = _probe(seed, kind)
-        _watched_training(train, env, probe, [probe.seed, seed], seed)
+    watch_runs(train, short_runs(seed), seed)
     made = call(make_lake)
     if not (isinstance(made, tuple) and len(made) == 2):
         raise ExerciseError(f"{name} must return a pair (env, config); got {made!r}")
@@ -228,11 +242,11 @@ def check_frozen_lake(make_lake: Callable, train: Callable, evaluate_agent: Call
     n = EVAL_EPISODES[slippery]
     if not slippery:
         _check_evaluation_on_slips(evaluate_agent, table)
-        passed(name, f"your agent reaches the goal every time, in {_greedy_moves(table)} moves "
+        passed("calm_lake", f"your agent reaches the goal every time, in {_greedy_moves(table)} moves "
                      f"(the shortest way: {SHORTEST_PATH}); your evaluate_agent agrees, "
                      f"{measured:.0%}")
         return
-    passed(name, f"your evaluate_agent measures {measured:.1%} over {n} episodes; exactly, your "
+    passed("slippery_lake", f"your evaluate_agent measures {measured:.1%} over {n} episodes; exactly, your "
                  f"greedy policy succeeds {success:.1%} of the time, {success / best:.0%} of the "
                  f"best possible {best:.1%} (random moves: "
                  f"{oracle.random_return(reference, EVAL_STEPS):.1%})")

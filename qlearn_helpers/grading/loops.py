@@ -355,6 +355,9 @@ class _LoopMistakes(ExerciseError):
         super().__init__(mistakes.LOOP[names[0]])
         self.names = names
 
+    def __reduce__(self):  # pickled whole: a check's verdict comes back from its child process
+        return type(self), (self.names,)
+
 
 def _check_table(fn, table, episodes, config):
     """Raise ExerciseError unless table is what Q-learning makes of the loop's steps.
@@ -505,6 +508,32 @@ def _watched_training(fn, env, config, rng_seed, env_seed, seconds=None):
     return table, own_update
 
 
+def short_runs(seed):
+    """The checker's two short runs (env, config, label, time limit): one that ends, one at its cap."""
+    return [(*_probe(seed, kind), None) for kind in ("ends", "cap")]
+
+
+def watch_runs(fn, runs, seed):
+    """The learner's train watched on each run: (the last table, whether it called its own wrong
+    update, what was watched). A loop mistake the first run cannot tell from another is decided
+    by the next; ExerciseError names it."""
+    table, seen, own_update, suspects = None, [], False, None
+    for env, run, label, seconds in runs:
+        run_seed = [run.seed, seed] if label or seed else run.seed
+        try:
+            table, own = _watched_training(fn, env, run, run_seed, seed, seconds)
+        except _LoopMistakes as mistake:  # the next run may tell them apart
+            suspects = [n for n in suspects or mistake.names if n in mistake.names] or suspects
+            if len(suspects) == 1:
+                break
+            continue
+        own_update |= own
+        seen.append(f"{run.n_training_episodes} episodes on {label}")
+    if suspects:
+        raise ExerciseError(mistakes.LOOP[suspects[0]])
+    return table, own_update, seen
+
+
 TRAIN_EPISODES = 500
 """Most episodes of the learner's own config the checker watches (the article's 100,000: minutes)."""
 TRAIN_TIME_LIMIT = 30.0
@@ -520,22 +549,8 @@ def check_train(fn: Callable, config: Config, *, seed: int = 0) -> None:
         raise ExerciseError(f"pass a Config as the second argument, got {type(config).__name__}")
     # read before the learner's code runs, which gets copies only
     mine = config.replace(n_training_episodes=min(config.n_training_episodes, TRAIN_EPISODES))
-    runs = [(*_probe(seed, kind), None) for kind in ("ends", "cap")]
-    runs.append((make_env(mine.env_id), mine, "", TRAIN_TIME_LIMIT))
-    seen, own_update, suspects = [], False, None
-    for env, run, label, seconds in runs:
-        run_seed = [run.seed, seed] if label or seed else run.seed
-        try:
-            table, own = _watched_training(fn, env, run, run_seed, seed, seconds)
-        except _LoopMistakes as mistake:  # the next run may tell them apart
-            suspects = [n for n in suspects or mistake.names if n in mistake.names] or suspects
-            if len(suspects) == 1:
-                break
-            continue
-        own_update |= own
-        seen.append(f"{run.n_training_episodes} episodes on {label}")
-    if suspects:
-        raise ExerciseError(mistakes.LOOP[suspects[0]])
+    runs = short_runs(seed) + [(make_env(mine.env_id), mine, "", TRAIN_TIME_LIMIT)]
+    table, own_update, seen = watch_runs(fn, runs, seed)
     score, _ = evaluation.evaluate_agent(make_env(mine.env_id), mine.max_steps, 1, table, None)
     note = f"; the loop is right, but {mistakes.OWN_UPDATE}" if own_update else ""
     passed("train", f"watched {seen[0]}, {seen[1]} and {mine.n_training_episodes} of your config "

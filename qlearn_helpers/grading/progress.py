@@ -68,10 +68,31 @@ def _save(data):
             partial.unlink(missing_ok=True)
 
 
+@contextlib.contextmanager
+def _locked():
+    """One writer at a time (two notebooks may check at once): a lock file beside the record."""
+    try:
+        import fcntl
+    except ImportError:  # Windows: no lock, a rare lost record at worst
+        yield
+        return
+    path = progress_file()
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        lock = open(path.with_name(f".{path.name}.lock"), "a")  # noqa: SIM115 - held while the block runs
+    except OSError:
+        yield
+        return
+    with lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        yield
+
+
 def _record(kind, key, value):
-    data = load()
-    data[kind][key] = value
-    _save(data)
+    with _locked():
+        data = load()
+        data[kind][key] = value
+        _save(data)
 
 
 def record_pass(name: str) -> None:
@@ -129,8 +150,8 @@ def show_progress(read: str | None = None) -> Progress:
 
 
 def reset_progress() -> None:
-    """Forget everything recorded: removes the progress file (and nothing else)."""
-    try:
-        progress_file().unlink()
-    except FileNotFoundError:
-        pass
+    """Forget everything recorded: removes the progress file and its lock (and nothing else)."""
+    path = progress_file()
+    for file in (path, path.with_name(f".{path.name}.lock")):
+        with contextlib.suppress(FileNotFoundError):
+            file.unlink()

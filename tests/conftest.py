@@ -1,9 +1,15 @@
 """Test-wide safety: W&B stays offline and any stray request to its servers fails at once."""
 
 import os
+import signal
 import tempfile
 
 import pytest
+
+# A shell starts background jobs with Ctrl-C ignored, and Python then keeps it ignored: the tests
+# of what Ctrl-C does need Python's own handler, as an interactive run has.
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 os.environ["WANDB_MODE"] = "offline"
 os.environ["WANDB_SILENT"] = "true"
@@ -29,8 +35,6 @@ def _environment_restored():
 def _signal_handlers_restored():
     """The command ignores late signals once it is done (Signals(restore=False)): run in-process,
     that must not leak into the next test on the same worker."""
-    import signal
-
     saved = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
     yield
     for signum, handler in saved.items():

@@ -551,7 +551,8 @@ def check_train(fn: Callable, config: Config, *, seed: int = 0) -> None:
     mine = config.replace(n_training_episodes=min(config.n_training_episodes, TRAIN_EPISODES))
     runs = short_runs(seed) + [(make_env(mine.env_id), mine, "", TRAIN_TIME_LIMIT)]
     table, own_update, seen = watch_runs(fn, runs, seed)
-    score, _ = evaluation.evaluate_agent(make_env(mine.env_id), mine.max_steps, 1, table, None)
+    # one greedy episode from a fixed start, so the verdict reads the same every run
+    score, _ = evaluation.evaluate_agent(make_env(mine.env_id), mine.max_steps, 1, table, [mine.seed])
     note = f"; the loop is right, but {mistakes.OWN_UPDATE}" if own_update else ""
     passed("train", f"watched {seen[0]}, {seen[1]} and {mine.n_training_episodes} of your config "
                     f"(greedy reward afterwards: {score:g}){note}")

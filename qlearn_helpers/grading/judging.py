@@ -16,7 +16,7 @@ import numpy as np
 from .. import evaluation as _evaluation
 from .. import tabular as _tabular
 from .mistakes import CRASHES
-from .probes import Stop, Unreturned, can_isolate, isolated, run_limited
+from .probes import Escaped, Stop, Unreturned, can_isolate, isolated, run_limited
 from .progress import record_pass
 
 _F = TypeVar("_F", bound=Callable[..., object])
@@ -172,12 +172,16 @@ def call(fn: Callable[..., object], *args: object, seconds: float | None = None,
         return run_limited(lambda: fn(*args), seconds,
                            lambda line: f"{name} was stopped after {seconds:g} s" + (
                                (stuck and stuck()) or _waiting(line) or ": a loop that never ends? "
-                               "Every loop needs a cap (for step in range(max_steps)) or a break"))
+                               "Every loop needs a cap (for step in range(max_steps)) or a break"),
+                           who=name)
     except NotImplementedError:
         raise ExerciseError(f"{name} is not written yet: replace `raise NotImplementedError` "
                             "with your code, run its cell, then run this check again.") from None
     except Stop as stop:
         raise ExerciseError(str(stop)) from None
+    except Escaped as escaped:
+        raise ExerciseError(f"calling {name} raised {escaped.args[0]!r}: a checked function must "
+                            "return its result") from None
     except ExerciseError:
         raise
     except Exception as err:  # the learner's bug, shown in one line

@@ -6,7 +6,8 @@
 - `WatchedEnv` logs every reset and step into the same log, and stops a loop that steps past
   `max_steps`, past the end of an episode, or resets too often.
 - `run_limited` stops code that runs longer than a few seconds without touching either, and
-  `isolated` runs a whole check in a forked child, ended if the learner's code is stuck in C.
+  `isolated` runs a whole check in a forked child, ended if the learner's code is stuck in C;
+  what the child prints is printed here line by line, as it comes.
 
 Stopping happens by raising `Stop`, a BaseException: a learner's `except Exception` cannot
 swallow it. A bare `except:` can; so once stopped, `halt` also traces the learner's frames and
@@ -15,6 +16,7 @@ raises `Stop` again at their next line, which leaves any handler (normal runs ar
 
 from __future__ import annotations
 
+import builtins
 import contextlib
 import ctypes
 import gc
@@ -90,7 +92,32 @@ def halt(message: str) -> NoReturn:
     raise Stop(message)
 
 
-def run_limited(fn: Callable[[], _T], seconds: float, message: str | Callable[[str], str]) -> _T:
+class Escaped(Exception):
+    """The learner's code raised KeyboardInterrupt or SystemExit itself (not a Ctrl-C); args[0] is it."""
+
+
+def _refused(who: str, called: str, why: str) -> Callable[..., NoReturn]:
+    def refuse(*args, **kwargs):
+        halt(f"{who} {called}: {why}")
+    return refuse
+
+
+def _refuse(who: str) -> tuple[Callable[..., Any], Callable[..., Any]]:
+    """Put in os.fork and input what halts a call in one line saying why; returns the two replaced.
+
+    A forked copy of a check would run the rest of the check too (a fork bomb in the end), and
+    no one can type into a check: it would only wait for the time limit.
+    """
+    saved = os.fork, builtins.input
+    os.fork = _refused(who, "called os.fork()", "a check cannot start processes, so compute "
+                       "the result in this one")
+    builtins.input = _refused(who, "waited in input()", "a check cannot wait for typing, so "
+                              "give the value as an argument")
+    return saved
+
+
+def run_limited(fn: Callable[[], _T], seconds: float, message: str | Callable[[str], str],
+                who: str = "the checked code") -> _T:
     """fn() in this thread, stopped with Stop(message) if it runs longer than seconds.
 
     message may be a function, asked when the time is up (it may look at what fn did); it gets
@@ -98,11 +125,14 @@ def run_limited(fn: Callable[[], _T], seconds: float, message: str | Callable[[s
     main thread an alarm signal stops it, which also ends a wait such as time.sleep or a lock's
     acquire; elsewhere an exception is sent to the thread, which lands between two bytecodes.
     Code stuck in one long C call (sum(range(10**11))) is out of reach of both: `isolated`
-    ends the whole process then.
+    ends the whole process then. fn calling os.fork or input is stopped at once (Stop naming
+    who); fn raising KeyboardInterrupt or SystemExit itself raises Escaped, while a real
+    Ctrl-C goes through as it came.
     """
     _tell(("call", seconds))  # before the alarm is set, so it cannot interrupt this
     previous_trace = sys.gettrace()
-    state = {"running": True, "fired": False}
+    refused = _refuse(who)
+    state = {"running": True, "fired": False, "interrupted": False}
     use_signal = hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()
     if use_signal:
         def ring(signum, frame):
@@ -112,6 +142,12 @@ def run_limited(fn: Callable[[], _T], seconds: float, message: str | Callable[[s
                     state["line"] = linecache.getline(frame.f_code.co_filename, frame.f_lineno).strip()
                 raise _TimedOut
         previous_handler = signal.signal(signal.SIGALRM, ring)
+        previous_interrupt = signal.getsignal(signal.SIGINT)
+        if callable(previous_interrupt):  # tells a Ctrl-C from a KeyboardInterrupt fn raised
+            def interrupted(signum, frame):
+                state["interrupted"] = True
+                previous_interrupt(signum, frame)
+            signal.signal(signal.SIGINT, interrupted)
         # again every second, in case the learner's code caught it (except BaseException)
         signal.setitimer(signal.ITIMER_REAL, seconds, 1.0)
     else:
@@ -139,9 +175,12 @@ def run_limited(fn: Callable[[], _T], seconds: float, message: str | Callable[[s
             state["running"] = False  # first: a signal arriving from here on is ignored
             if sys.gettrace() is not previous_trace:  # halt() traced the learner's code
                 sys.settrace(previous_trace)  # before what follows, which must not be traced
+            os.fork, builtins.input = refused
             if use_signal:
                 signal.setitimer(signal.ITIMER_REAL, 0)
                 signal.signal(signal.SIGALRM, previous_handler)
+                if callable(previous_interrupt):
+                    signal.signal(signal.SIGINT, previous_interrupt)
             else:
                 with lock:
                     state["timer"].cancel()
@@ -150,6 +189,10 @@ def run_limited(fn: Callable[[], _T], seconds: float, message: str | Callable[[s
             _tell(("back",))
     except _TimedOut:
         raise Stop(message(state.get("line", "")) if callable(message) else message) from None
+    except (KeyboardInterrupt, SystemExit) as error:
+        if state["interrupted"]:
+            raise
+        raise Escaped(error) from None
 
 
 # --- running a whole check in a child process -------------------------------------------------
@@ -165,19 +208,75 @@ _to_parent: list[int] = []
 def _send(fd: int, message: object) -> None:
     data = pickle.dumps(message)
     data = memoryview(struct.pack("!I", len(data)) + data)
-    while data:  # a long message may take more than one write
-        data = data[os.write(fd, data):]
+    # The time limit's alarm (or a Ctrl-C) raising between two writes would leave half a message.
+    blocked = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGALRM, signal.SIGINT})
+    try:
+        while data:  # a long message may take more than one write
+            data = data[os.write(fd, data):]
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
 
 
 def _tell(message: tuple) -> None:
-    """Tell the waiting parent (if any) that a call of the learner's code begins or ends."""
+    """Tell the waiting parent (if any): a call of the learner's code begins or ends, or output."""
     if _to_parent:
         _send(_to_parent[0], message)
 
 
+class _Forwarded(io.TextIOBase):
+    """sys.stdout or sys.stderr in the child: each line goes to the parent, which prints it.
+
+    Lines, not every write, are sent (print writes each argument apart); what is left of a line
+    goes before any other message, so the parent prints everything in the order it was written.
+    """
+
+    encoding = "utf-8"
+
+    def __init__(self, kind: str):
+        super().__init__()
+        self.kind, self.pending = kind, []
+
+    def writable(self) -> bool:
+        return True
+
+    def write(self, text: str) -> int:
+        if not isinstance(text, str):
+            raise TypeError(f"write() argument must be str, not {type(text).__name__}")
+        self.pending.append(str(text))
+        if "\n" in text:
+            self.flush()
+        return len(text)
+
+    def flush(self) -> None:
+        if self.pending:
+            text, self.pending = "".join(self.pending), []
+            _tell((self.kind, text))
+
+
+HIDDEN = "(output other than print inside a check is not shown)"
+
+
+def _quiet_the_notebook() -> None:
+    """In the child: what would go to the notebook (display, a figure, a widget) is dropped, said once.
+
+    Only the kernel's process can send to the notebook; from a fork each message would only
+    write a warning into the kernel's log.
+    """
+    session = sys.modules.get("jupyter_client.session")
+    if session is None:
+        return
+    told = []
+
+    def dropped(*args, **kwargs):
+        if not told:
+            told.append(True)
+            print(HIDDEN)
+    session.Session.send = dropped
+
+
 def _messages(fd: int):
     """The messages of a child, as they come; None when the child is silent for a while."""
-    buffer = b""
+    buffer = bytearray()  # not bytes: adding a chunk to bytes copies all that came before
     while True:
         ready, _, _ = select.select([fd], [], [], 0.05)
         if not ready:
@@ -187,10 +286,13 @@ def _messages(fd: int):
         if not chunk:
             return
         buffer += chunk
-        while len(buffer) >= 4 and len(buffer) >= 4 + struct.unpack("!I", buffer[:4])[0]:
-            size = struct.unpack("!I", buffer[:4])[0]
-            yield pickle.loads(buffer[4:4 + size])
-            buffer = buffer[4 + size:]
+        while len(buffer) >= 4:
+            size = struct.unpack_from("!I", buffer)[0]
+            if len(buffer) < 4 + size:
+                break
+            message = pickle.loads(buffer[4:4 + size])
+            del buffer[:4 + size]  # cheap: a bytearray drops its front without moving the rest
+            yield message
 
 
 class Unreturned(Exception):
@@ -203,11 +305,13 @@ def can_isolate() -> bool:
 
 
 def isolated(work: Callable[[], _T], name: str) -> _T:
-    """work() run in a forked child: its result or exception, its printed output printed here.
+    """work() run in a forked child: its result or exception; its printed output printed here as it comes.
 
-    The child reports each call of the learner's code (run_limited) and its end; one that has
-    not ended GRACE s after its time limit is stuck where no signal reaches, so the child is
-    killed and Unreturned raised. Nothing the learner's code changes reaches this process.
+    The child reports each call of the learner's code (run_limited), its end, and each line
+    printed; a call that has not ended GRACE s after its time limit is stuck where no signal
+    reaches, so the child is killed and Unreturned raised. The child's last message is its
+    result: reading stops there (a process the learner's code started may hold the pipe open
+    longer). Nothing the learner's code changes reaches this process.
     """
     read_end, write_end = os.pipe()
     gc.freeze()  # the child's collections then leave the parent's objects (and pages) alone
@@ -226,8 +330,9 @@ def isolated(work: Callable[[], _T], name: str) -> _T:
     if pid == 0:  # the child: compute, report, and leave without running anything of the parent's
         os.close(read_end)
         _to_parent.append(write_end)
-        out, err = io.StringIO(), io.StringIO()
-        sys.stdout, sys.stderr = out, err  # the parent's streams may be a kernel's sockets
+        # The parent's streams may be a kernel's sockets, which only the parent can use.
+        sys.stdout, sys.stderr = _Forwarded("out"), _Forwarded("err")
+        _quiet_the_notebook()
         try:
             try:
                 result = ("value", work())
@@ -236,42 +341,55 @@ def isolated(work: Callable[[], _T], name: str) -> _T:
                     result = ("error", pickle.dumps(error), "")
                 except Exception:
                     result = ("error", None, f"{type(error).__name__}: {error}")
-            _send(write_end, ("done", result, out.getvalue(), err.getvalue()))
+            sys.stdout.flush()
+            sys.stderr.flush()
+            _send(write_end, ("done", result))
         finally:
             os._exit(0)
     os.close(write_end)
-    deadline, outcome = None, None
+    deadline, outcome, ended = None, None, False
+    streams, written = {"out": sys.stdout, "err": sys.stderr}, None
     try:
         for message in _messages(read_end):
             if message is None:
+                if written is not None:  # a terminal or a file shows it now, not at the end
+                    streams[written].flush()
+                    written = None
+                if ended:  # the child is gone and the pipe is empty: it never sent its result
+                    break
+                ended = os.waitpid(pid, os.WNOHANG)[0] != 0  # the next silence ends the wait
                 if deadline is not None and time.monotonic() > deadline[0]:
                     raise Unreturned(f"{name} did not return within {deadline[1]:g} s and could "
                                      "not be stopped, so the checker ended it: it is stuck inside "
                                      "one long call (a sum or numpy operation over a huge range, "
                                      "time.sleep, a lock?)")
+            elif message[0] in streams:
+                if written not in (None, message[0]):  # stdout and stderr keep their order
+                    streams[written].flush()
+                streams[message[0]].write(message[1])
+                written = message[0]
             elif message[0] == "call":
                 deadline = (time.monotonic() + message[1] + GRACE, message[1] + GRACE)
             elif message[0] == "back":
                 deadline = None
             else:
-                outcome = message
+                outcome = message[1]
+                break
     finally:
         os.close(read_end)
-        if outcome is None:
-            with contextlib.suppress(ProcessLookupError):
-                os.kill(pid, signal.SIGKILL)
-        os.waitpid(pid, 0)
+        if not ended:
+            if outcome is None:
+                with contextlib.suppress(ProcessLookupError):
+                    os.kill(pid, signal.SIGKILL)
+            os.waitpid(pid, 0)
     if outcome is None:
         raise Unreturned(f"{name} ended the checker's process (os._exit, or a crash inside C code) "
                          "before the check could finish")
-    _, result, out, err = outcome
-    sys.stdout.write(out)
-    sys.stderr.write(err)
-    if result[0] == "value":
-        return result[1]
-    if result[1] is None:
-        raise RuntimeError(result[2])
-    raise pickle.loads(result[1])
+    if outcome[0] == "value":
+        return outcome[1]
+    if outcome[1] is None:
+        raise RuntimeError(outcome[2])
+    raise pickle.loads(outcome[1])
 
 
 class GlobalRandomness:

@@ -6,6 +6,7 @@ import functools
 import importlib.util
 import math
 import os
+import pickle
 import re
 import types
 from collections.abc import Callable
@@ -129,7 +130,9 @@ def require_checked(*functions: Callable[..., object]) -> None:
     """Stop the cell in one line unless each function passed its check's last run.
 
     The cells after a check start with it, so a learner whose check failed reads which check to
-    run again, not a NameError or a traceback from code that uses a wrong function.
+    run again, not a NameError or a traceback from code that uses a wrong function. A function
+    redefined since is accepted only with the same code and default values; a global or a helper
+    function it uses that changed since is not seen.
     """
     for fn in functions:
         name = getattr(fn, "__name__", "this function")
@@ -139,8 +142,21 @@ def require_checked(*functions: Callable[..., object]) -> None:
         if not ok:
             raise ExerciseError(f"{name} has not passed {check}({name}) yet: that cell says what to "
                                 "fix; this cell runs once it passes")
-        if tried is not fn and getattr(tried, "__code__", None) != getattr(fn, "__code__", None):
+        if tried is not fn and (getattr(tried, "__code__", None) != getattr(fn, "__code__", None)
+                                or not _same_defaults(tried, fn)):
             raise ExerciseError(f"{name} has changed since it passed: run {check}({name}) again")
+
+
+def _same_defaults(a: object, b: object) -> bool:
+    """True if a and b have equal default values (arrays compared by their content)."""
+    def defaults(f):
+        return getattr(f, "__defaults__", None) or (), getattr(f, "__kwdefaults__", None) or {}
+    (da, ka), (db, kb) = defaults(a), defaults(b)
+    try:
+        return pickle.dumps((da, ka)) == pickle.dumps((db, kb))
+    except Exception:  # a default that cannot be pickled (a lambda, an open file): the same object?
+        return (len(da) == len(db) and all(x is y for x, y in zip(da, db))
+                and ka.keys() == kb.keys() and all(ka[k] is kb[k] for k in ka))
 
 
 def passed(name: str, detail: str = "") -> None:

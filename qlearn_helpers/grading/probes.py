@@ -208,6 +208,9 @@ _to_parent: list[int] = []
 def _send(fd: int, message: object) -> None:
     data = pickle.dumps(message)
     data = memoryview(struct.pack("!I", len(data)) + data)
+    if len(data) <= select.PIPE_BUF:  # written whole or not at all (the usual line of output)
+        os.write(fd, data)
+        return
     # The time limit's alarm (or a Ctrl-C) raising between two writes would leave half a message.
     blocked = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGALRM, signal.SIGINT})
     try:

@@ -60,6 +60,8 @@ SLOW_FILES = {
     "test_wandb_runs.py": "slow",  # real W&B runs read back with W&B's own reader
     "test_site_tools.py": "slow",  # builds the site's sources and probes the tool's folders
     "test_nbgrader_tool.py": "slow",  # the nbgrader tool as a command, on real folders
+    "test_frozen_lake.py": "slow",  # exercise 8's checker trains whole agents
+    "test_later_cells.py": "notebooks",  # runs every exercise cell by cell
 }
 """Test files that take minutes, by marker: `make unit` leaves them all out, `make quick` the browser and
 slow ones, `make test` runs everything."""

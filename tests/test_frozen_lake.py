@@ -157,40 +157,27 @@ def test_an_evaluation_on_another_world_or_a_wrong_one_is_refused():
             evaluate_agent=lambda *args: 1.0)
 
 
+def train_with(old, new):
+    """The solution's train with one passage changed: a learner's mistake in the loop."""
+    cell = next(c.source for c in jupytext.read(ROOT / "solutions" / "08_frozen_lake.py").cells
+                if c.cell_type == "code" and "def train(" in c.source)
+    assert old in cell
+    names = dict(S)  # the solution's imports and its other functions
+    exec(cell.replace(old, new), names)
+    return names["train"]
+
+
+UPDATE = ("            q_learning_update(Qtable, state, action, reward, new_state, terminated,\n"
+          "                              config.learning_rate, config.discount_factor)\n")
+
+
 def test_a_wrong_loop_is_named_before_any_grade():
-    def truncated_flag(env, config, rng):
-        Qtable = S["initialize_q_table"](env.observation_space.n, env.action_space.n)
-        for episode in range(config.n_training_episodes):
-            epsilon = S["decay_epsilon"](episode, config.min_epsilon, config.max_epsilon, config.decay_rate)
-            state, info = env.reset(seed=config.seed if episode == 0 else None)
-            for _ in range(config.max_steps):
-                action = S["epsilon_greedy"](Qtable, state, epsilon, rng)
-                new_state, reward, terminated, truncated, info = env.step(action)
-                S["q_learning_update"](Qtable, state, action, reward, new_state, truncated,
-                                       config.learning_rate, config.discount_factor)
-                state = new_state
-                if terminated or truncated:
-                    break
-        return Qtable
-
-    refused(S["calm_lake"], "you passed truncated where the update needs terminated", train=truncated_flag)
-
-    def moved_first(env, config, rng):  # short runs cannot tell this from swapped states: the next run does
-        Qtable = S["initialize_q_table"](env.observation_space.n, env.action_space.n)
-        for episode in range(config.n_training_episodes):
-            epsilon = S["decay_epsilon"](episode, config.min_epsilon, config.max_epsilon, config.decay_rate)
-            state, info = env.reset(seed=config.seed if episode == 0 else None)
-            for _ in range(config.max_steps):
-                action = S["epsilon_greedy"](Qtable, state, epsilon, rng)
-                new_state, reward, terminated, truncated, info = env.step(action)
-                state = new_state
-                S["q_learning_update"](Qtable, state, action, reward, new_state, terminated,
-                                       config.learning_rate, config.discount_factor)
-                if terminated or truncated:
-                    break
-        return Qtable
-
-    refused(S["calm_lake"], "your loop set state = new_state before the update", train=moved_first)
+    refused(S["calm_lake"], "you passed truncated where the update needs terminated",
+            train=train_with(UPDATE, UPDATE.replace("terminated", "truncated")))
+    # Short runs cannot tell this one from swapped states: the next run does.
+    refused(S["calm_lake"], "your loop set state = new_state before the update",
+            train=train_with(UPDATE + "            state = new_state\n",
+                             "            state = new_state\n" + UPDATE))
     refused(S["calm_lake"], "return the Q-table, a numpy array of shape",
             train=lambda env, config, rng: S["train"](env, config, rng).tolist())
 

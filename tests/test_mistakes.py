@@ -6,6 +6,7 @@ The last tests check that every message of the catalogue is asserted here at lea
 import math
 import random
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -1187,7 +1188,15 @@ def test_a_patched_package_does_not_change_the_reference(monkeypatch):
         check_q_learning_update(lambda *args: 0.0)
 
 
-NOTEBOOK = """
+def exercise_5_with_an_update_that_forgets_the_terminal_case():
+    """Exercise 5 as a learner runs it: the solution's own loop (solutions/05_training.py),
+    calling the learner's update, which forgets the terminal case."""
+    import jupytext
+
+    solution = Path(__file__).resolve().parents[1] / "solutions" / "05_training.py"
+    loop = next(c.source for c in jupytext.read(solution).cells
+                if c.cell_type == "code" and c.source.startswith("def train("))
+    return """
 import numpy as np
 from qlearn_helpers import decay_epsilon, epsilon_greedy, initialize_q_table
 
@@ -1196,28 +1205,12 @@ def q_learning_update(Qtable, state, action, reward, new_state, terminated, lear
     td_error = reward + discount_factor * np.max(Qtable[new_state]) - Qtable[state, action]
     Qtable[state, action] += learning_rate * td_error
     return td_error
-
-def train(env, config, rng):
-    Qtable = initialize_q_table(env.observation_space.n, env.action_space.n)
-    for episode in range(config.n_training_episodes):
-        epsilon = decay_epsilon(episode, config.min_epsilon, config.max_epsilon, config.decay_rate)
-        state, info = env.reset(seed=config.seed if episode == 0 else None)
-        for step in range(config.max_steps):
-            action = epsilon_greedy(Qtable, state, epsilon, rng)
-            new_state, reward, terminated, truncated, info = env.step(action)
-            q_learning_update(Qtable, state, action, reward, new_state, terminated,
-                              config.learning_rate, config.discount_factor)
-            state = new_state
-            if terminated or truncated:
-                break
-    return Qtable
-"""
-"""Exercise 5 as a learner runs it: a right loop, calling an update that forgets the terminal case."""
+""" + loop
 
 
 def test_a_right_loop_with_the_learner_s_wrong_update_loses_only_the_update_s_part(capsys):
     learner = {}
-    exec(NOTEBOOK, learner)
+    exec(exercise_5_with_an_update_that_forgets_the_terminal_case(), learner)
     with pytest.raises(ExerciseError, match="when terminated is True there is no next state"):
         check_q_learning_update(learner["q_learning_update"])
     check_train(learner["train"], SHORT)
